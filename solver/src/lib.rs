@@ -1,0 +1,25 @@
+//! shatter's SPH solver for elastic-plastic solids with tensile damage.
+//!
+//! Generic over the spatial dimension `D` (1-D uniaxial strain, 2-D plane strain;
+//! 3-D by the same code). The solver knows nothing of case files or reports: it is
+//! given a [`scene::Scene`] and advanced by [`simulation::Simulation::step`].
+
+pub mod boundary;
+pub mod kernel;
+pub mod material;
+pub mod neighbours;
+pub mod physics;
+pub mod scene;
+pub mod simulation;
+pub mod state;
+pub mod tensor;
+
+pub use kernel::Kernel;
+pub use material::{Eos, Material, MieGruneisen, SteinbergGuinan, Strength};
+pub use scene::{
+    ArtificialStress, ArtificialViscosity, DensityUpdate, MirrorPlane, MonitorOptions, Motion,
+    Package, Scene,
+};
+pub use simulation::{EnergyBudget, Simulation, SolverError};
+pub use state::ParticleState;
+pub use tensor::{Tensor, Vector};

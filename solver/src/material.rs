@@ -1,0 +1,277 @@
+//! Equations of state and strength models.
+//!
+//! Formulas follow ../shared/physics.md §2 (Steinberg, UCRL-MA-106439; Steinberg,
+//! Cochran & Guinan 1980, J. Appl. Phys. 51:1498).
+
+/// Room temperature at which e = 0 in the strength models (K).
+pub const ROOM_TEMPERATURE: f64 = 300.0;
+
+/// An equation of state P(ρ, e).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Eos {
+    /// P = (γ - 1) ρ e.
+    IdealGas { gamma: f64 },
+    /// Stiff linear solid: P = K (ρ/ρ0 - 1), independent of e
+    /// (Gray, Monaghan & Swift 2001 use it for their elastic plate).
+    Linear { rho0: f64, bulk_modulus: f64 },
+    /// Mie-Grüneisen in Steinberg's form with a linear Us-up fit extended by S2, S3.
+    MieGruneisen(MieGruneisen),
+}
+
+/// Parameters of the Steinberg Mie-Grüneisen equation of state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MieGruneisen {
+    pub rho0: f64,
+    pub c0: f64,
+    pub s1: f64,
+    pub s2: f64,
+    pub s3: f64,
+    pub gamma0: f64,
+    pub b: f64,
+    /// Bounds on η = ρ/ρ0 inside which the fit is used; outside, η is clamped.
+    pub eta_min: f64,
+    pub eta_max: f64,
+}
+
+impl MieGruneisen {
+    fn pressure(&self, rho: f64, e: f64) -> f64 {
+        let eta = (rho / self.rho0).clamp(self.eta_min, self.eta_max);
+        let mu = eta - 1.0;
+        let k0 = self.rho0 * self.c0 * self.c0;
+        if mu > 0.0 {
+            let denom = 1.0
+                - (self.s1 - 1.0) * mu
+                - self.s2 * mu * mu / (mu + 1.0)
+                - self.s3 * mu * mu * mu / ((mu + 1.0) * (mu + 1.0));
+            // The fit's denominator vanishes at large compression: keep it positive.
+            let denom = denom.max(1e-3);
+            k0 * mu * (1.0 + (1.0 - 0.5 * self.gamma0) * mu - 0.5 * self.b * mu * mu)
+                / (denom * denom)
+                + (self.gamma0 + self.b * mu) * self.rho0 * e
+        } else {
+            k0 * mu + self.gamma0 * self.rho0 * e
+        }
+    }
+
+    fn dp_de(&self, rho: f64) -> f64 {
+        let mu = (rho / self.rho0).clamp(self.eta_min, self.eta_max) - 1.0;
+        if mu > 0.0 {
+            (self.gamma0 + self.b * mu) * self.rho0
+        } else {
+            self.gamma0 * self.rho0
+        }
+    }
+}
+
+impl Eos {
+    /// Pressure (Pa).
+    #[inline]
+    pub fn pressure(&self, rho: f64, e: f64) -> f64 {
+        match self {
+            Eos::IdealGas { gamma } => (gamma - 1.0) * rho * e,
+            Eos::Linear { rho0, bulk_modulus } => bulk_modulus * (rho / rho0 - 1.0),
+            Eos::MieGruneisen(mg) => mg.pressure(rho, e),
+        }
+    }
+
+    /// Pressure and the squared adiabatic sound speed c² = ∂P/∂ρ|_e + P/ρ² ∂P/∂e.
+    pub fn pressure_and_sound_speed2(&self, rho: f64, e: f64) -> (f64, f64) {
+        match self {
+            Eos::IdealGas { gamma } => {
+                let p = (gamma - 1.0) * rho * e;
+                (p, (gamma * p / rho).max(0.0))
+            }
+            Eos::Linear { rho0, bulk_modulus } => {
+                (bulk_modulus * (rho / rho0 - 1.0), bulk_modulus / rho0)
+            }
+            Eos::MieGruneisen(mg) => {
+                let p = mg.pressure(rho, e);
+                // Central difference: the closed form of ∂P/∂ρ through D(μ) is long and
+                // error-prone; a relative step of 1e-6 gives ~1e-9 accuracy here.
+                let d = 1e-6 * rho;
+                let dpdrho = (mg.pressure(rho + d, e) - mg.pressure(rho - d, e)) / (2.0 * d);
+                let c2 = dpdrho + p / (rho * rho) * mg.dp_de(rho);
+                // Under strong tension the fit can give c² < 0: floor it at 1 % of C0².
+                (p, c2.max(0.01 * mg.c0 * mg.c0))
+            }
+        }
+    }
+
+    /// Reference density, where the model has one.
+    pub fn reference_density(&self) -> Option<f64> {
+        match self {
+            Eos::IdealGas { .. } => None,
+            Eos::Linear { rho0, .. } => Some(*rho0),
+            Eos::MieGruneisen(mg) => Some(mg.rho0),
+        }
+    }
+
+    /// Range of ρ/ρ0 in which the model is meant to be used (for the stability monitor).
+    pub fn compression_bounds(&self) -> Option<(f64, f64)> {
+        match self {
+            Eos::MieGruneisen(mg) => Some((mg.eta_min, mg.eta_max)),
+            _ => None,
+        }
+    }
+}
+
+/// Steinberg-Guinan rate-independent strength parameters (SI units).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteinbergGuinan {
+    pub g0: f64,
+    /// ∂G/∂P / G0 (1/Pa).
+    pub a: f64,
+    /// -∂G/∂T / G0 (1/K).
+    pub b: f64,
+    pub y0: f64,
+    pub y_max: f64,
+    pub beta: f64,
+    pub n: f64,
+    pub initial_plastic_strain: f64,
+    /// Melt temperature at ρ0 (K) and the melt-curve coefficient a (Steinberg 1996).
+    pub tm0: f64,
+    pub melt_a: f64,
+    /// Grüneisen γ0 of the melt curve (the EOS's).
+    pub gamma0: f64,
+    pub rho0: f64,
+    /// Specific heat (J/kg/K) turning e into T = 300 K + e/c_v.
+    pub specific_heat: f64,
+}
+
+/// A strength model: shear modulus and yield stress as functions of the state.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Strength {
+    /// A fluid: no deviatoric stress.
+    None,
+    /// Linear elastic shear with no yield.
+    Elastic {
+        shear_modulus: f64,
+    },
+    /// Elastic-perfectly plastic (von Mises).
+    ElasticPlastic {
+        shear_modulus: f64,
+        yield_stress: f64,
+    },
+    SteinbergGuinan(SteinbergGuinan),
+}
+
+impl Strength {
+    /// Shear modulus G and yield stress Y (Pa) at the given state.
+    #[inline]
+    pub fn modulus_and_yield(
+        &self,
+        rho: f64,
+        e: f64,
+        pressure: f64,
+        plastic_strain: f64,
+    ) -> (f64, f64) {
+        match self {
+            Strength::None => (0.0, 0.0),
+            Strength::Elastic { shear_modulus } => (*shear_modulus, f64::INFINITY),
+            Strength::ElasticPlastic {
+                shear_modulus,
+                yield_stress,
+            } => (*shear_modulus, *yield_stress),
+            Strength::SteinbergGuinan(sg) => {
+                let eta = rho / sg.rho0;
+                let temperature = ROOM_TEMPERATURE + e.max(0.0) / sg.specific_heat;
+                let melt = sg.tm0
+                    * (2.0 * sg.melt_a * (1.0 - 1.0 / eta)).exp()
+                    * eta.powf(2.0 * (sg.gamma0 - sg.melt_a - 1.0 / 3.0));
+                if temperature >= melt {
+                    return (0.0, 0.0);
+                }
+                // Pressure hardening applies in compression only; in tension the fit is
+                // not meant to soften the material below its room value by much.
+                let factor = (1.0 + sg.a * pressure.max(0.0) / eta.cbrt()
+                    - sg.b * (temperature - ROOM_TEMPERATURE))
+                    .max(0.0);
+                let g = sg.g0 * factor;
+                let hardening =
+                    (1.0 + sg.beta * (plastic_strain + sg.initial_plastic_strain)).powf(sg.n);
+                let y = (sg.y0 * hardening).min(sg.y_max) * factor;
+                (g, y)
+            }
+        }
+    }
+
+    pub fn has_shear(&self) -> bool {
+        !matches!(self, Strength::None)
+    }
+}
+
+/// One material of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub name: String,
+    pub eos: Eos,
+    pub strength: Strength,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn steel() -> MieGruneisen {
+        // 304 stainless, Steinberg UCRL-MA-106439 (physics.md §2).
+        MieGruneisen {
+            rho0: 7900.0,
+            c0: 4570.0,
+            s1: 1.49,
+            s2: 0.0,
+            s3: 0.0,
+            gamma0: 1.93,
+            b: 0.5,
+            eta_min: 0.5,
+            eta_max: 1.5,
+        }
+    }
+
+    #[test]
+    fn mie_gruneisen_reduces_to_linear_hugoniot_at_small_strain() {
+        let mg = steel();
+        let eos = Eos::MieGruneisen(mg.clone());
+        let (p0, c2) = eos.pressure_and_sound_speed2(mg.rho0, 0.0);
+        assert_eq!(p0, 0.0);
+        assert!((c2.sqrt() / mg.c0 - 1.0).abs() < 1e-6, "c = {}", c2.sqrt());
+        // On the Hugoniot the shock speed is Us = C0 + S1 up: check the cold curve at
+        // up = 500 m/s, where P_H = ρ0 Us up and e_H = up²/2.
+        let up = 500.0;
+        let us = mg.c0 + mg.s1 * up;
+        let rho = mg.rho0 * us / (us - up);
+        let p_hugoniot = mg.rho0 * us * up;
+        let p = eos.pressure(rho, 0.5 * up * up);
+        // The Steinberg form is fitted to the Us-up Hugoniot; at μ ≈ 0.1 it agrees to 1 %.
+        assert!(
+            (p / p_hugoniot - 1.0).abs() < 0.01,
+            "P = {p}, P_H = {p_hugoniot}"
+        );
+    }
+
+    #[test]
+    fn steinberg_guinan_melts_and_hardens() {
+        let sg = SteinbergGuinan {
+            g0: 47.7e9,
+            a: 2.83e-11,
+            b: 3.77e-4,
+            y0: 0.12e9,
+            y_max: 0.64e9,
+            beta: 36.0,
+            n: 0.45,
+            initial_plastic_strain: 0.0,
+            tm0: 1790.0,
+            melt_a: 1.5,
+            gamma0: 2.02,
+            rho0: 8930.0,
+            specific_heat: 3.0 * 8.314 / 0.06355,
+        };
+        let s = Strength::SteinbergGuinan(sg.clone());
+        let (g, y) = s.modulus_and_yield(8930.0, 0.0, 0.0, 0.0);
+        assert!((g - 47.7e9).abs() < 1.0 && (y - 0.12e9).abs() < 1.0);
+        let (_, y_hard) = s.modulus_and_yield(8930.0, 0.0, 0.0, 0.1);
+        assert!((y_hard - (0.12e9 * (1.0f64 + 3.6).powf(0.45)).min(0.64e9)).abs() < 1.0);
+        // Above the melt temperature (1790 K at ρ0) there is no strength.
+        let e_melt = (1800.0 - 300.0) * sg.specific_heat;
+        assert_eq!(s.modulus_and_yield(8930.0, e_melt, 0.0, 0.0), (0.0, 0.0));
+    }
+}

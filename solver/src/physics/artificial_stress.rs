@@ -1,0 +1,40 @@
+//! Artificial stress against the tensile instability (Monaghan 2000; Gray, Monaghan &
+//! Swift 2001, CMAME 190:6641): R = -ε σ⁺ in the principal frame, rotated back, so
+//! that particles under tension repel at close range by f_ij^n (R_i + R_j).
+
+use crate::scene::ArtificialStress;
+use crate::tensor::{Tensor, symmetric_eigen};
+
+/// R for a particle of total stress σ (tension positive): R'_aa = -ε σ'_aa where
+/// σ'_aa > 0, zero otherwise (the caller divides by ρ²).
+pub fn repulsive_term<const D: usize>(a: &ArtificialStress, sigma: &Tensor<D>) -> Tensor<D> {
+    let (vals, vecs) = symmetric_eigen(sigma);
+    let principal = vals.map(|s| if s > 0.0 { -a.epsilon * s } else { 0.0 });
+    if principal.iter().all(|&r| r == 0.0) {
+        return Tensor::<D>::zeros();
+    }
+    vecs * Tensor::<D>::from_diagonal(&principal) * vecs.transpose()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_tensile_principal_stresses_are_countered() {
+        let a = ArtificialStress {
+            epsilon: 0.3,
+            exponent: 4.0,
+        };
+        // Principal stresses +2 (along (1,1)/√2) and -4 (along (1,-1)/√2).
+        let sigma = Tensor::<2>::new(-1.0, 3.0, 3.0, -1.0);
+        let r = repulsive_term(&a, &sigma);
+        // R = -0.3·2 n nᵀ with n = (1,1)/√2.
+        let expected = Tensor::<2>::new(-0.3, -0.3, -0.3, -0.3);
+        assert!((r - expected).norm() < 1e-12, "{r}");
+        assert_eq!(
+            repulsive_term(&a, &Tensor::<2>::new(-1.0, 0.0, 0.0, -2.0)),
+            Tensor::<2>::zeros()
+        );
+    }
+}

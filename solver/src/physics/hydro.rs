@@ -1,0 +1,60 @@
+//! Hydrodynamics: the total stress that the momentum and energy equations use, and
+//! the Courant time step on the longitudinal sound speed.
+
+use super::{Physics, Response, TimeStepVote};
+use crate::state::ParticleState;
+use crate::tensor::Tensor;
+
+/// σ = -P I + (1 - D) S, with tension also reduced by (1 - D): fully damaged
+/// material carries no shear and no tension (Benz & Asphaug 1994; physics.md §3).
+#[inline]
+pub fn total_stress<const D: usize>(
+    physics: &Physics,
+    state: &ParticleState<D>,
+    i: usize,
+    pressure: f64,
+) -> Tensor<D> {
+    let intact = 1.0 - state.damage[i];
+    let p = if pressure < 0.0 {
+        intact * pressure
+    } else {
+        pressure
+    };
+    let mut sigma = Tensor::<D>::identity() * (-p);
+    if physics.strength {
+        sigma += state.deviatoric_stress[i] * intact;
+    }
+    sigma
+}
+
+/// Longitudinal sound speed c_l² = c² + (4/3) G/ρ.
+#[inline]
+pub fn longitudinal_sound_speed(response: &Response, density: f64) -> f64 {
+    (response.sound_speed * response.sound_speed + 4.0 / 3.0 * response.shear_modulus / density)
+        .sqrt()
+}
+
+/// Courant vote dt = C h / (c_l + |v|).
+pub fn courant_vote<const D: usize>(
+    physics: &Physics,
+    state: &ParticleState<D>,
+    response: &[Response],
+) -> TimeStepVote {
+    let mut vote = TimeStepVote {
+        dt: f64::INFINITY,
+        package: "hydro",
+        particle: 0,
+    };
+    for i in 0..state.len() {
+        let c = longitudinal_sound_speed(&response[i], state.density[i]) + state.velocity[i].norm();
+        let dt = physics.cfl * state.smoothing_length[i] / c;
+        if dt < vote.dt {
+            vote = TimeStepVote {
+                dt,
+                package: "hydro",
+                particle: i,
+            };
+        }
+    }
+    vote
+}

@@ -1,0 +1,312 @@
+//! The physics packages and the pair loop that evaluates them together.
+//!
+//! Each package lives in its own file with its per-particle and per-pair terms and
+//! its time-step vote; `evaluate` runs one pre-pass over particles, one pair loop
+//! over neighbour lists (every term of every active package fused, so the kernel is
+//! evaluated once per pair) and one post-pass. Sums run over each particle's sorted
+//! neighbour list, so results are identical at any thread count.
+
+pub mod artificial_stress;
+pub mod hydro;
+pub mod stress;
+pub mod viscosity;
+
+use crate::kernel::Kernel;
+use crate::material::Material;
+use crate::neighbours::NeighbourList;
+use crate::scene::{ArtificialStress, ArtificialViscosity, DensityUpdate, Package};
+use crate::state::ParticleState;
+use crate::tensor::{Tensor, Vector};
+use rayon::prelude::*;
+
+/// The packages of a scene, resolved into switches for the pair loop.
+#[derive(Clone, Debug)]
+pub struct Physics {
+    pub kernel: Kernel,
+    pub density: DensityUpdate,
+    pub strength: bool,
+    pub plasticity: bool,
+    pub viscosity: Option<ArtificialViscosity>,
+    pub artificial_stress: Option<ArtificialStress>,
+    pub xsph: Option<f64>,
+    pub gradient_correction: bool,
+    pub h_over_spacing: f64,
+    pub cfl: f64,
+}
+
+impl Physics {
+    pub fn from_packages(
+        packages: &[Package],
+        kernel: Kernel,
+        h_over_spacing: f64,
+        cfl: f64,
+    ) -> Self {
+        let mut p = Physics {
+            kernel,
+            density: DensityUpdate::Continuity,
+            strength: false,
+            plasticity: false,
+            viscosity: None,
+            artificial_stress: None,
+            xsph: None,
+            gradient_correction: false,
+            h_over_spacing,
+            cfl,
+        };
+        for pkg in packages {
+            match pkg {
+                Package::Hydro { density } => p.density = *density,
+                Package::DeviatoricStress => p.strength = true,
+                Package::Plasticity => p.plasticity = true,
+                Package::ArtificialViscosity(av) => p.viscosity = Some(*av),
+                Package::ArtificialStress(s) => p.artificial_stress = Some(*s),
+                Package::Xsph { epsilon } => p.xsph = Some(*epsilon),
+                Package::VelocityGradientCorrection => p.gradient_correction = true,
+            }
+        }
+        p
+    }
+}
+
+/// Per-particle quantities the pair loop reads for both partners; ghosts get
+/// mirrored copies of their source's values.
+#[derive(Clone, Debug, Default)]
+pub struct PairView<const D: usize> {
+    pub position: Vec<Vector<D>>,
+    pub velocity: Vec<Vector<D>>,
+    pub mass: Vec<f64>,
+    pub density: Vec<f64>,
+    pub smoothing_length: Vec<f64>,
+    /// EOS (bulk) sound speed, used by the viscosity.
+    pub sound_speed: Vec<f64>,
+    /// σ/ρ² with σ = -P I + (damaged) deviatoric stress.
+    pub stress_over_rho2: Vec<Tensor<D>>,
+    /// Artificial stress R/ρ² (zero where the package is off).
+    pub artificial_stress: Vec<Tensor<D>>,
+}
+
+impl<const D: usize> PairView<D> {
+    pub fn resize(&mut self, n: usize) {
+        self.position.resize(n, Vector::<D>::zeros());
+        self.velocity.resize(n, Vector::<D>::zeros());
+        self.mass.resize(n, 0.0);
+        self.density.resize(n, 0.0);
+        self.smoothing_length.resize(n, 0.0);
+        self.sound_speed.resize(n, 0.0);
+        self.stress_over_rho2.resize(n, Tensor::<D>::zeros());
+        self.artificial_stress.resize(n, Tensor::<D>::zeros());
+    }
+}
+
+/// Material response of one owner particle at the evaluated state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Response {
+    pub pressure: f64,
+    pub sound_speed: f64,
+    pub shear_modulus: f64,
+    pub yield_stress: f64,
+}
+
+/// Time derivatives of one owner particle, and what it says about the time step.
+#[derive(Clone, Copy, Debug)]
+pub struct Derivative<const D: usize> {
+    pub acceleration: Vector<D>,
+    pub density_rate: f64,
+    pub energy_rate: f64,
+    pub stress_rate: Tensor<D>,
+    pub velocity_gradient: Tensor<D>,
+    /// XSPH correction to the advection velocity.
+    pub xsph: Vector<D>,
+    /// Largest viscous μ_ij over the neighbours (for the viscous time step).
+    pub max_mu: f64,
+    pub neighbours: u32,
+}
+
+impl<const D: usize> Default for Derivative<D> {
+    fn default() -> Self {
+        Derivative {
+            acceleration: Vector::<D>::zeros(),
+            density_rate: 0.0,
+            energy_rate: 0.0,
+            stress_rate: Tensor::<D>::zeros(),
+            velocity_gradient: Tensor::<D>::zeros(),
+            xsph: Vector::<D>::zeros(),
+            max_mu: 0.0,
+            neighbours: 0,
+        }
+    }
+}
+
+/// The smallest time step asked for, by whom and for which particle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeStepVote {
+    pub dt: f64,
+    pub package: &'static str,
+    pub particle: usize,
+}
+
+/// Material response (EOS, strength) of every owner particle.
+pub fn material_response<const D: usize>(
+    state: &ParticleState<D>,
+    density: &[f64],
+    materials: &[Material],
+) -> Vec<Response> {
+    (0..state.len())
+        .into_par_iter()
+        .map(|i| {
+            let mat = &materials[state.material[i] as usize];
+            let rho = density[i];
+            let e = state.specific_internal_energy[i];
+            let (pressure, c2) = mat.eos.pressure_and_sound_speed2(rho, e);
+            let (shear_modulus, yield_stress) =
+                mat.strength
+                    .modulus_and_yield(rho, e, pressure, state.plastic_strain[i]);
+            Response {
+                pressure,
+                sound_speed: c2.sqrt(),
+                shear_modulus,
+                yield_stress,
+            }
+        })
+        .collect()
+}
+
+/// Fills the owner part of the pair view from the state and the material response.
+pub fn fill_owner_view<const D: usize>(
+    physics: &Physics,
+    state: &ParticleState<D>,
+    density: &[f64],
+    response: &[Response],
+    view: &mut PairView<D>,
+) {
+    let n = state.len();
+    view.position[..n].copy_from_slice(&state.position);
+    view.velocity[..n].copy_from_slice(&state.velocity);
+    view.mass[..n].copy_from_slice(&state.mass);
+    view.density[..n].copy_from_slice(density);
+    view.smoothing_length[..n].copy_from_slice(&state.smoothing_length);
+    view.sound_speed[..n]
+        .par_iter_mut()
+        .zip(response)
+        .for_each(|(c, r)| *c = r.sound_speed);
+    view.stress_over_rho2[..n]
+        .par_iter_mut()
+        .zip(view.artificial_stress[..n].par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (s, r))| {
+            let sigma = hydro::total_stress(physics, state, i, response[i].pressure);
+            let rho2 = density[i] * density[i];
+            *s = sigma / rho2;
+            *r = match physics.artificial_stress {
+                Some(a) => artificial_stress::repulsive_term(&a, &sigma) / rho2,
+                None => Tensor::<D>::zeros(),
+            };
+        });
+}
+
+/// The fused pair loop over owners `0..n_owners`.
+pub fn pair_loop<const D: usize>(
+    physics: &Physics,
+    view: &PairView<D>,
+    neighbours: &NeighbourList,
+    n_owners: usize,
+) -> Vec<Derivative<D>> {
+    let kernel = physics.kernel;
+    let w_ref = physics
+        .artificial_stress
+        .map(|_| kernel.value(1.0 / physics.h_over_spacing, 1.0, D));
+    (0..n_owners)
+        .into_par_iter()
+        .map(|i| {
+            let mut d = Derivative::<D>::default();
+            let (xi, vi, hi, rhoi) = (
+                view.position[i],
+                view.velocity[i],
+                view.smoothing_length[i],
+                view.density[i],
+            );
+            let ti = view.stress_over_rho2[i];
+            let ri = view.artificial_stress[i];
+            let mut raw_gradient = Tensor::<D>::zeros();
+            let mut renormalisation = Tensor::<D>::zeros();
+            let list = neighbours.of(i);
+            d.neighbours = list.len() as u32;
+            for &j in list {
+                let j = j as usize;
+                let rij = xi - view.position[j];
+                let r = rij.norm();
+                if r == 0.0 {
+                    continue;
+                }
+                let h = 0.5 * (hi + view.smoothing_length[j]);
+                let (w, dw) = kernel.value_and_derivative(r, h, D);
+                let grad = rij * (dw / r);
+                let vij = vi - view.velocity[j];
+                let mj = view.mass[j];
+                let rhoj = view.density[j];
+
+                let mut pair_tensor = ti + view.stress_over_rho2[j];
+                if let Some(av) = &physics.viscosity {
+                    let (pi, mu) = viscosity::monaghan_gingold(
+                        av,
+                        &vij,
+                        &rij,
+                        h,
+                        0.5 * (view.sound_speed[i] + view.sound_speed[j]),
+                        0.5 * (rhoi + rhoj),
+                    );
+                    pair_tensor -= Tensor::<D>::identity() * pi;
+                    d.max_mu = d.max_mu.max(mu);
+                }
+                if let (Some(a), Some(w_ref)) = (&physics.artificial_stress, w_ref) {
+                    // W(Δp) at this pair's h: w_ref was computed at h = 1.
+                    let f = w / (w_ref / h.powi(D as i32));
+                    pair_tensor += (ri + view.artificial_stress[j]) * f.powf(a.exponent);
+                }
+                let force = pair_tensor * grad;
+                d.acceleration += force * mj;
+                d.energy_rate -= 0.5 * mj * vij.dot(&force);
+                d.density_rate += mj * vij.dot(&grad);
+                let vj = mj / rhoj;
+                raw_gradient -= vij * grad.transpose() * vj;
+                if physics.gradient_correction {
+                    renormalisation -= rij * grad.transpose() * vj;
+                }
+                if physics.xsph.is_some() {
+                    d.xsph -= vij * (mj * w / (0.5 * (rhoi + rhoj)));
+                }
+            }
+            if let Some(eps) = physics.xsph {
+                d.xsph *= eps;
+            }
+            d.velocity_gradient = if physics.gradient_correction {
+                stress::corrected_gradient(&raw_gradient, &renormalisation)
+            } else {
+                raw_gradient
+            };
+            d
+        })
+        .collect()
+}
+
+/// Summation density ρ_i = Σ_j m_j W(r_ij, h_ij) + m_i W(0, h_i).
+pub fn summation_density<const D: usize>(
+    kernel: Kernel,
+    view: &PairView<D>,
+    neighbours: &NeighbourList,
+    n_owners: usize,
+) -> Vec<f64> {
+    (0..n_owners)
+        .into_par_iter()
+        .map(|i| {
+            let (xi, hi) = (view.position[i], view.smoothing_length[i]);
+            let mut rho = view.mass[i] * kernel.value(0.0, hi, D);
+            for &j in neighbours.of(i) {
+                let j = j as usize;
+                let r = (xi - view.position[j]).norm();
+                rho += view.mass[j] * kernel.value(r, 0.5 * (hi + view.smoothing_length[j]), D);
+            }
+            rho
+        })
+        .collect()
+}

@@ -1,0 +1,82 @@
+//! Deviatoric stress: the Jaumann rate and von Mises plasticity by radial return.
+
+use crate::tensor::{Tensor, determinant, j2};
+
+/// L = L_raw M⁻¹ where M is well conditioned (det(M) above 1 % of its lattice value
+/// of 1 in each direction); elsewhere (free corners, isolated particles) L_raw.
+#[inline]
+pub fn corrected_gradient<const D: usize>(raw: &Tensor<D>, m: &Tensor<D>) -> Tensor<D> {
+    if determinant(m).abs() > 1e-2 {
+        if let Some(inv) = m.try_inverse() {
+            return raw * inv;
+        }
+    }
+    *raw
+}
+
+/// dS/dt = 2G (ε̇ - tr(ε̇)/3 I) + W S - S W with ε̇ = sym(L), W = antisym(L),
+/// L_ab = ∂v_a/∂x_b. The trace is the 3-D one: out-of-plane strain rates are zero in
+/// plane strain and in uniaxial strain.
+#[inline]
+pub fn jaumann_stress_rate<const D: usize>(
+    velocity_gradient: &Tensor<D>,
+    s: &Tensor<D>,
+    shear_modulus: f64,
+) -> Tensor<D> {
+    let strain_rate = 0.5 * (velocity_gradient + velocity_gradient.transpose());
+    let spin = 0.5 * (velocity_gradient - velocity_gradient.transpose());
+    let deviatoric_rate = strain_rate - Tensor::<D>::identity() * (strain_rate.trace() / 3.0);
+    deviatoric_rate * (2.0 * shear_modulus) + spin * s - s * spin
+}
+
+/// Radial return onto the von Mises surface √(3 J2) = Y. Returns the plastic strain
+/// increment (1 - f) √(3 J2)/(3G).
+#[inline]
+pub fn radial_return<const D: usize>(
+    s: &mut Tensor<D>,
+    yield_stress: f64,
+    shear_modulus: f64,
+) -> f64 {
+    let von_mises = (3.0 * j2(s)).sqrt();
+    if von_mises <= yield_stress || von_mises == 0.0 {
+        return 0.0;
+    }
+    let f = yield_stress / von_mises;
+    *s *= f;
+    if shear_modulus > 0.0 {
+        (1.0 - f) * von_mises / (3.0 * shear_modulus)
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rigid_spin_rotates_stress_without_changing_it_in_the_corotating_frame() {
+        // L of v = ω ẑ × r; S(t) = R S0 Rᵀ, so dS/dt = W S - S W.
+        let omega = 2.0;
+        let l = Tensor::<2>::new(0.0, -omega, omega, 0.0);
+        let s = Tensor::<2>::new(1.0, 0.5, 0.5, -1.0);
+        let rate = jaumann_stress_rate(&l, &s, 1e9);
+        let expected = l * s - s * l;
+        assert!((rate - expected).norm() < 1e-9);
+        // The spin term keeps |S| (S:Ṡ = 0).
+        assert!(s.component_mul(&rate).sum().abs() < 1e-9);
+    }
+
+    #[test]
+    fn radial_return_lands_on_the_yield_surface() {
+        let mut s = Tensor::<2>::new(3.0e8, 1.0e8, 1.0e8, -1.0e8);
+        let g = 45e9;
+        let dep = radial_return(&mut s, 9.0e7, g);
+        assert!(((3.0 * j2(&s)).sqrt() - 9.0e7).abs() < 1e-3);
+        assert!(dep > 0.0);
+        // Inside the surface nothing changes.
+        let before = s;
+        assert_eq!(radial_return(&mut s, 1e9, g), 0.0);
+        assert_eq!(s, before);
+    }
+}

@@ -1,0 +1,453 @@
+//! The time integrator (kick-drift-kick leapfrog with one derivative evaluation per
+//! step, as in Phantom: Price et al. 2018, PASA 35:e031) and the stability monitor.
+
+use crate::boundary::{self, Ghost};
+use crate::neighbours::{NeighbourList, find_neighbours};
+use crate::physics::{
+    self, Derivative, PairView, Physics, Response, TimeStepVote, hydro, stress, viscosity,
+};
+use crate::scene::{DensityUpdate, Scene};
+use crate::state::ParticleState;
+use crate::tensor::{Tensor, Vector};
+use rayon::prelude::*;
+
+/// Why a run stopped early.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum SolverError {
+    #[error(
+        "step {step} (t = {time:.6e} s): field `{field}` of particle {particle} is {value} at position {position:?}, material {material}"
+    )]
+    NonFinite {
+        step: u64,
+        time: f64,
+        particle: u32,
+        field: &'static str,
+        value: f64,
+        position: Vec<f64>,
+        material: String,
+    },
+    #[error(
+        "step {step} (t = {time:.6e} s): time step {dt:.3e} s fell below {floor:.3e} s ({package} limit at particle {particle}, position {position:?})"
+    )]
+    TimeStepCollapse {
+        step: u64,
+        time: f64,
+        dt: f64,
+        floor: f64,
+        package: &'static str,
+        particle: u32,
+        position: Vec<f64>,
+    },
+    #[error("scene: {0}")]
+    Scene(String),
+}
+
+/// Energy of the particles and the work boundaries have done on them (J, per unit
+/// depth in 2-D and per unit area in 1-D).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EnergyBudget {
+    pub kinetic: f64,
+    pub internal: f64,
+    pub boundary_work: f64,
+}
+
+impl EnergyBudget {
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.internal
+    }
+}
+
+/// A running simulation.
+pub struct Simulation<const D: usize> {
+    pub state: ParticleState<D>,
+    pub scene: Scene<D>,
+    pub physics: Physics,
+    pub time: f64,
+    pub step: u64,
+    /// Work done on the particles by prescribed motions since the start.
+    pub boundary_work: f64,
+    /// The vote that set the last time step.
+    pub last_vote: TimeStepVote,
+    pub initial_dt: f64,
+    derivatives: Vec<Derivative<D>>,
+    response: Vec<Response>,
+    view: PairView<D>,
+    predicted: ParticleState<D>,
+    neighbours: NeighbourList,
+    next_dt: TimeStepVote,
+    boundary_power: f64,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Sets up the run and evaluates the initial derivatives.
+    pub fn new(scene: Scene<D>) -> Result<Self, SolverError> {
+        if D == 1
+            && scene
+                .motions
+                .iter()
+                .any(|m| matches!(m, crate::scene::Motion::RigidRotation { .. }))
+        {
+            return Err(SolverError::Scene(
+                "a rigid rotation needs at least two dimensions".into(),
+            ));
+        }
+        for (i, &m) in scene.particles.material.iter().enumerate() {
+            if m as usize >= scene.materials.len() {
+                return Err(SolverError::Scene(format!(
+                    "particle {i} has material {m}, but the scene has {}",
+                    scene.materials.len()
+                )));
+            }
+        }
+        let physics = Physics::from_packages(
+            &scene.packages,
+            scene.kernel,
+            scene.h_over_spacing,
+            scene.cfl,
+        );
+        let state = scene.particles.clone();
+        let mut sim = Simulation {
+            predicted: state.clone(),
+            state,
+            scene,
+            physics,
+            time: 0.0,
+            step: 0,
+            boundary_work: 0.0,
+            last_vote: TimeStepVote {
+                dt: 0.0,
+                package: "none",
+                particle: 0,
+            },
+            initial_dt: 0.0,
+            derivatives: Vec::new(),
+            response: Vec::new(),
+            view: PairView::default(),
+            neighbours: NeighbourList::default(),
+            next_dt: TimeStepVote {
+                dt: 0.0,
+                package: "none",
+                particle: 0,
+            },
+            boundary_power: 0.0,
+        };
+        let mut current = std::mem::take(&mut sim.state);
+        sim.evaluate(&mut current);
+        sim.state = current;
+        sim.boundary_power = sim.held_power(&sim.state);
+        sim.initial_dt = sim.next_dt.dt;
+        sim.check_finite(&sim.state)?;
+        Ok(sim)
+    }
+
+    /// The time step the next call to `step` will take (before capping).
+    pub fn proposed_dt(&self) -> f64 {
+        self.next_dt.dt
+    }
+
+    pub fn energy(&self) -> EnergyBudget {
+        let s = &self.state;
+        // Sequential sums: reproducible at any thread count.
+        let mut kinetic = 0.0;
+        let mut internal = 0.0;
+        for i in 0..s.len() {
+            kinetic += 0.5 * s.mass[i] * s.velocity[i].norm_squared();
+            internal += s.mass[i] * s.specific_internal_energy[i];
+        }
+        EnergyBudget {
+            kinetic,
+            internal,
+            boundary_work: self.boundary_work,
+        }
+    }
+
+    /// Neighbours per particle, averaged over the last evaluation.
+    pub fn mean_neighbours(&self) -> f64 {
+        self.neighbours.total_pairs() as f64 / self.state.len().max(1) as f64
+    }
+
+    /// The last evaluated velocity gradients, pressures etc. (for outputs).
+    pub fn pressure(&self) -> Vec<f64> {
+        self.response.iter().map(|r| r.pressure).collect()
+    }
+
+    /// Advances one step of at most `dt_max`.
+    pub fn step(&mut self, dt_max: f64) -> Result<f64, SolverError> {
+        let vote = self.next_dt.clone();
+        let dt = vote.dt.min(dt_max);
+        let floor = self.scene.monitor.min_dt_fraction * self.initial_dt;
+        if dt < floor && dt < dt_max {
+            let p = vote.particle;
+            return Err(SolverError::TimeStepCollapse {
+                step: self.step,
+                time: self.time,
+                dt,
+                floor,
+                package: vote.package,
+                particle: self.state.id[p],
+                position: self.state.position[p].iter().cloned().collect(),
+            });
+        }
+        let half = 0.5 * dt;
+        let physics = self.physics.clone();
+        let motions = self.scene.motions.clone();
+        let continuity = physics.density == DensityUpdate::Continuity;
+
+        // Kick to the half step, drift to the full step.
+        {
+            let s = &mut self.state;
+            let d = &self.derivatives;
+            s.position
+                .par_iter_mut()
+                .zip(s.velocity.par_iter_mut())
+                .zip(s.motion.par_iter())
+                .zip(d.par_iter())
+                .for_each(|(((x, v), &m), d)| {
+                    if m == crate::state::FREE {
+                        *v += d.acceleration * half;
+                        *x += (*v + d.xsph) * dt;
+                    } else {
+                        let motion = &motions[m as usize];
+                        *x = boundary::prescribed_drift(motion, x, dt);
+                        *v = boundary::prescribed_velocity(motion, x);
+                    }
+                });
+            for i in 0..s.len() {
+                if continuity {
+                    s.density[i] += d[i].density_rate * half;
+                }
+                s.specific_internal_energy[i] += d[i].energy_rate * half;
+                if physics.strength {
+                    s.deviatoric_stress[i] += d[i].stress_rate * half;
+                }
+            }
+        }
+
+        // Predict the full-step state and evaluate the derivatives there.
+        let mut pred = std::mem::take(&mut self.predicted);
+        pred.clone_from(&self.state);
+        for i in 0..pred.len() {
+            let d = &self.derivatives[i];
+            if pred.motion[i] == crate::state::FREE {
+                pred.velocity[i] += d.acceleration * half;
+            }
+            if continuity {
+                pred.density[i] += d.density_rate * half;
+            }
+            pred.specific_internal_energy[i] += d.energy_rate * half;
+            if physics.strength {
+                pred.deviatoric_stress[i] += d.stress_rate * half;
+            }
+        }
+        self.finalise(&mut pred);
+        self.evaluate(&mut pred);
+
+        // Second kick with the new derivatives.
+        {
+            let s = &mut self.state;
+            let d = &self.derivatives;
+            for i in 0..s.len() {
+                if s.motion[i] == crate::state::FREE {
+                    s.velocity[i] += d[i].acceleration * half;
+                }
+                if continuity {
+                    s.density[i] += d[i].density_rate * half;
+                } else {
+                    s.density[i] = pred.density[i];
+                }
+                s.specific_internal_energy[i] += d[i].energy_rate * half;
+                if physics.strength {
+                    s.deviatoric_stress[i] += d[i].stress_rate * half;
+                }
+            }
+        }
+        let mut s = std::mem::take(&mut self.state);
+        self.finalise(&mut s);
+        let power = self.held_power(&s);
+        self.boundary_work += half * (self.boundary_power + power);
+        self.boundary_power = power;
+        self.state = s;
+        self.predicted = pred;
+        self.time += dt;
+        self.step += 1;
+        self.last_vote = TimeStepVote { dt, ..vote };
+        self.check_finite(&self.state)?;
+        Ok(dt)
+    }
+
+    /// Power delivered by prescribed motions: the SPH force on a held particle is
+    /// discarded, so -Σ_held m a·v flows in through the boundary.
+    fn held_power(&self, s: &ParticleState<D>) -> f64 {
+        let mut p = 0.0;
+        for i in 0..s.len() {
+            if s.motion[i] != crate::state::FREE {
+                p -= s.mass[i] * self.derivatives[i].acceleration.dot(&s.velocity[i]);
+            }
+        }
+        p
+    }
+
+    /// Plasticity and smoothing length after an update.
+    fn finalise(&self, s: &mut ParticleState<D>) {
+        let physics = &self.physics;
+        let materials = &self.scene.materials;
+        if physics.strength && physics.plasticity {
+            let n = s.len();
+            let (stress_field, rest) = (&mut s.deviatoric_stress, &mut s.plastic_strain);
+            let density = &s.density;
+            let energy = &s.specific_internal_energy;
+            let material = &s.material;
+            let _ = n;
+            stress_field
+                .par_iter_mut()
+                .zip(rest.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, (sd, ep))| {
+                    let mat = &materials[material[i] as usize];
+                    let p = mat.eos.pressure(density[i], energy[i]);
+                    let (g, y) = mat
+                        .strength
+                        .modulus_and_yield(density[i], energy[i], p, *ep);
+                    *ep += stress::radial_return(sd, y, g);
+                });
+        }
+        if physics.strength {
+            // Material with no shear modulus (melted, or a fluid) carries no deviator.
+            for i in 0..s.len() {
+                let mat = &materials[s.material[i] as usize];
+                if !mat.strength.has_shear() {
+                    s.deviatoric_stress[i] = Tensor::<D>::zeros();
+                }
+            }
+        }
+        let eta = physics.h_over_spacing;
+        let inv_d = 1.0 / D as f64;
+        s.smoothing_length
+            .par_iter_mut()
+            .zip(s.mass.par_iter().zip(s.density.par_iter()))
+            .for_each(|(h, (m, rho))| *h = eta * (m / rho).powf(inv_d));
+    }
+
+    /// Evaluates all derivatives at state `s` (density is replaced by its summed value
+    /// in summation mode) and the time-step votes that follow.
+    fn evaluate(&mut self, s: &mut ParticleState<D>) {
+        let n = s.len();
+        let extent = self.physics.kernel.extent();
+        let ghosts: Vec<Ghost> = boundary::make_ghosts(
+            &self.scene.mirrors,
+            &s.position,
+            &s.smoothing_length,
+            extent,
+        );
+        let total = n + ghosts.len();
+        self.view.resize(total);
+        // Positions, h and mass of ghosts are needed for the neighbour search and the
+        // summed density; the rest is mirrored after the material pre-pass.
+        self.view.position[..n].copy_from_slice(&s.position);
+        self.view.smoothing_length[..n].copy_from_slice(&s.smoothing_length);
+        self.view.mass[..n].copy_from_slice(&s.mass);
+        self.view.velocity[..n].copy_from_slice(&s.velocity);
+        self.view.density[..n].copy_from_slice(&s.density);
+        boundary::mirror_into_view(&self.scene.mirrors, &ghosts, n, &mut self.view);
+        self.neighbours =
+            find_neighbours(&self.view.position, &self.view.smoothing_length, n, extent);
+        if self.physics.density == DensityUpdate::Summation {
+            let rho =
+                physics::summation_density(self.physics.kernel, &self.view, &self.neighbours, n);
+            s.density.copy_from_slice(&rho);
+        }
+        self.response = physics::material_response(s, &s.density, &self.scene.materials);
+        physics::fill_owner_view(&self.physics, s, &s.density, &self.response, &mut self.view);
+        boundary::mirror_into_view(&self.scene.mirrors, &ghosts, n, &mut self.view);
+        let mut derivs = physics::pair_loop(&self.physics, &self.view, &self.neighbours, n);
+        if self.physics.strength {
+            derivs.par_iter_mut().enumerate().for_each(|(i, d)| {
+                let g = self.response[i].shear_modulus;
+                d.stress_rate = if g > 0.0 {
+                    stress::jaumann_stress_rate(&d.velocity_gradient, &s.deviatoric_stress[i], g)
+                } else {
+                    Tensor::<D>::zeros()
+                };
+            });
+        }
+        self.derivatives = derivs;
+        self.next_dt = self.time_step_votes(s);
+    }
+
+    fn time_step_votes(&self, s: &ParticleState<D>) -> TimeStepVote {
+        let mut vote = hydro::courant_vote(&self.physics, s, &self.response);
+        if let Some(av) = &self.physics.viscosity {
+            for i in 0..s.len() {
+                let dt = viscosity::viscous_dt(
+                    av,
+                    self.physics.cfl,
+                    s.smoothing_length[i],
+                    self.response[i].sound_speed,
+                    self.derivatives[i].max_mu,
+                );
+                if dt < vote.dt {
+                    vote = TimeStepVote {
+                        dt,
+                        package: "artificial_viscosity",
+                        particle: i,
+                    };
+                }
+            }
+        }
+        for i in 0..s.len() {
+            if s.motion[i] != crate::state::FREE {
+                continue;
+            }
+            let a = self.derivatives[i].acceleration.norm();
+            if a > 0.0 {
+                // Monaghan (1992): dt ≤ 0.25 √(h/|a|).
+                let dt = 0.25 * (s.smoothing_length[i] / a).sqrt();
+                if dt < vote.dt {
+                    vote = TimeStepVote {
+                        dt,
+                        package: "acceleration",
+                        particle: i,
+                    };
+                }
+            }
+        }
+        vote
+    }
+
+    fn check_finite(&self, s: &ParticleState<D>) -> Result<(), SolverError> {
+        let fail = |i: usize, field: &'static str, value: f64| SolverError::NonFinite {
+            step: self.step,
+            time: self.time,
+            particle: s.id[i],
+            field,
+            value,
+            position: s.position[i].iter().cloned().collect(),
+            material: self.scene.materials[s.material[i] as usize].name.clone(),
+        };
+        for i in 0..s.len() {
+            let vector_bad = |v: &Vector<D>| v.iter().find(|x| !x.is_finite()).cloned();
+            if let Some(x) = vector_bad(&s.position[i]) {
+                return Err(fail(i, "position", x));
+            }
+            if let Some(x) = vector_bad(&s.velocity[i]) {
+                return Err(fail(i, "velocity", x));
+            }
+            for (field, value) in [
+                ("density", s.density[i]),
+                ("specific_internal_energy", s.specific_internal_energy[i]),
+                ("smoothing_length", s.smoothing_length[i]),
+            ] {
+                if !value.is_finite() {
+                    return Err(fail(i, field, value));
+                }
+            }
+            if let Some(x) = s.deviatoric_stress[i].iter().find(|x| !x.is_finite()) {
+                return Err(fail(i, "deviatoric_stress", *x));
+            }
+            if !(s.density[i] > 0.0) {
+                return Err(fail(i, "density", s.density[i]));
+            }
+        }
+        Ok(())
+    }
+}
