@@ -1,1 +1,12 @@
-//! placeholder
+//! Scene files for shatter: the typed TOML schema, the material library, `--set`
+//! overrides and tiers, and the generators that turn a case into particles.
+
+pub mod build;
+pub mod error;
+pub mod load;
+pub mod spec;
+
+pub use build::build_scene;
+pub use error::CaseError;
+pub use load::{LoadedCase, default_case_dir, load_case};
+pub use spec::CaseSpec;

@@ -40,8 +40,13 @@ pub fn fmt_sig(x: f64, sig: usize) -> String {
 /// exponent, after rounding to `sig` significant digits.
 pub(crate) fn sci_parts(x: f64, sig: usize) -> (String, i32) {
     let s = format!("{:.*e}", sig.max(1) - 1, x);
-    let (m, e) = s.split_once('e').expect("`{:e}` output always has an exponent");
-    (trim_zeros(m), e.parse().expect("`{:e}` exponent is an integer"))
+    let (m, e) = s
+        .split_once('e')
+        .expect("`{:e}` output always has an exponent");
+    (
+        trim_zeros(m),
+        e.parse().expect("`{:e}` exponent is an integer"),
+    )
 }
 
 fn trim_zeros(s: &str) -> String {
@@ -100,6 +105,33 @@ pub(crate) fn tick_label(v: f64, sig: usize) -> String {
     typographic_minus(s)
 }
 
+/// Like [`tick_label`] with trailing zeros trimmed: `0.25`, `4`, `2.5×10⁻⁶`.
+pub(crate) fn compact_label(v: f64, sig: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return fmt_sig(v, sig);
+    }
+    let (mantissa, exp) = sci_parts(v, sig);
+    let s = if (-3..4).contains(&exp) {
+        fmt_sig(v, sig)
+    } else if mantissa == "1" {
+        format!("10{}", superscript(exp))
+    } else if mantissa == "-1" {
+        format!("-10{}", superscript(exp))
+    } else {
+        format!("{mantissa}×10{}", superscript(exp))
+    };
+    typographic_minus(s)
+}
+
+/// `m×10ⁿ` (or `10ⁿ` when m = 1) for a value `m·10ⁿ`, m a small integer.
+pub(crate) fn power_label(m: f64, n: i32) -> String {
+    if m == 1.0 {
+        format!("10{}", superscript(n))
+    } else {
+        format!("{m}×10{}", superscript(n))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,5 +163,9 @@ mod tests {
         assert_eq!(tick_label(1e-5, 1), "10⁻⁵");
         assert_eq!(tick_label(2.5e6, 2), "2.5×10⁶");
         assert_eq!(tick_label(1000.0, 1), "1000");
+        assert_eq!(compact_label(0.25, 3), "0.25");
+        assert_eq!(compact_label(4.0, 3), "4");
+        assert_eq!(compact_label(-2.5e-6, 3), "\u{2212}2.5×10⁻⁶");
+        assert_eq!(power_label(2.0, -3), "2×10⁻³");
     }
 }

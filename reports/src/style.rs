@@ -5,13 +5,12 @@ use std::path::Path;
 use std::sync::Once;
 
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{BindKeyPoints, WithKeyPoints};
-use plotters::coord::types::RangedCoordf64;
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
 use crate::ReportError;
-use crate::format::{superscript, tick_label, typographic_minus};
+use crate::format::{compact_label, power_label, superscript, tick_label, typographic_minus};
 
 /// Font family registered with plotters (DejaVu Sans, embedded).
 pub(crate) const FONT: &str = "sans-serif";
@@ -211,14 +210,13 @@ impl Axis {
         (p - self.lo) / (self.hi - self.lo)
     }
 
-    pub fn range(&self) -> Range<f64> {
-        self.lo..self.hi
-    }
-
-    pub fn coord(&self) -> WithKeyPoints<RangedCoordf64> {
-        self.range()
-            .with_key_points(self.major.clone())
-            .with_light_points(self.minor.clone())
+    pub fn coord(&self) -> PlotRange {
+        PlotRange {
+            lo: self.lo,
+            hi: self.hi,
+            major: self.major.clone(),
+            minor: self.minor.clone(),
+        }
     }
 
     pub fn labels(&self) -> impl Iterator<Item = &str> {
@@ -233,6 +231,26 @@ impl Axis {
             .find(|(v, _)| (v - p).abs() <= tol)
             .map(|(_, s)| s.clone())
             .unwrap_or_else(|| tick_label(self.data(p), 3))
+    }
+
+    /// Replaces the major ticks by the given data values (those inside the
+    /// range), labelled with 3 significant digits.
+    pub fn set_major_at(&mut self, values: &[f64]) {
+        let mut major: Vec<f64> = values
+            .iter()
+            .filter_map(|v| self.plot(*v))
+            .filter(|p| *p >= self.lo && *p <= self.hi)
+            .collect();
+        major.sort_by(f64::total_cmp);
+        major.dedup();
+        self.labels = major
+            .iter()
+            .map(|&p| (p, compact_label(self.data(p), 3)))
+            .collect();
+        let tol = 1e-9 * (self.hi - self.lo);
+        self.minor
+            .retain(|m| major.iter().all(|p| (p - m).abs() > tol));
+        self.major = major;
     }
 
     /// Major ticks in plot coordinates.
@@ -299,8 +317,10 @@ fn linear_ticks(lo: f64, hi: f64, target: f64) -> Ticks {
                 let decimals = (extra - e_step).max(0) as usize;
                 typographic_minus(format!("{v:.decimals$}"))
             } else {
-                let e_v = v.abs().log10().floor() as i32;
-                tick_label(v, (e_v - e_step + 1 + extra).max(1) as usize)
+                // One exponent for the whole axis, fixed decimals: 0.25×10⁹ …
+                let decimals = (e_max - e_step + extra).max(0) as usize;
+                let m = v / 10f64.powi(e_max);
+                typographic_minus(format!("{m:.decimals$}×10{}", superscript(e_max)))
             };
             (v, text)
         })
@@ -314,7 +334,7 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
     let kmax = (hi + 1e-9).floor() as i64;
     let n = kmax - kmin + 1;
     let inside = |p: f64| p >= lo - 1e-9 && p <= hi + 1e-9;
-    if n >= 2 {
+    if n >= 3 {
         let stride = ((n as f64) / 8.0).ceil().max(1.0) as i64;
         let major: Vec<f64> = (kmin..=kmax)
             .filter(|k| k.rem_euclid(stride) == 0)
@@ -346,9 +366,18 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
     let nice = candidates(&[1.0, 2.0, 5.0]);
     if nice.len() >= 2 {
         let major: Vec<f64> = nice.iter().map(|&(k, m)| k as f64 + m.log10()).collect();
+        // Plain numbers between 0.01 and 1000, otherwise m×10ⁿ throughout.
+        let plain = nice.iter().all(|&(k, _)| (-2..3).contains(&k));
         let labels = nice
             .iter()
-            .map(|&(k, m)| (k as f64 + m.log10(), tick_label(m * 10f64.powi(k as i32), 1)))
+            .map(|&(k, m)| {
+                let text = if plain {
+                    tick_label(m * 10f64.powi(k as i32), 1)
+                } else {
+                    power_label(m, k as i32)
+                };
+                (k as f64 + m.log10(), text)
+            })
             .collect();
         let minor = candidates(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
             .iter()
@@ -359,7 +388,11 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
     // Less than a factor 2.5: linear ticks in data space.
     let (a, b) = (10f64.powf(lo), 10f64.powf(hi));
     let (maj, _, lab) = linear_ticks(a, b, 4.0);
-    let major = maj.iter().filter(|v| **v > 0.0).map(|v| v.log10()).collect();
+    let major = maj
+        .iter()
+        .filter(|v| **v > 0.0)
+        .map(|v| v.log10())
+        .collect();
     let labels = lab
         .into_iter()
         .filter(|(v, _)| *v > 0.0)
@@ -368,22 +401,49 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
     (major, Vec::new(), labels)
 }
 
-/// Where the legend goes.
+/// Width of the legend glyph column (line or marker) in pixels.
+pub(crate) const LEGEND_GLYPH: u32 = 56;
+pub(crate) const LEGEND_MARGIN: u32 = 14;
+
+/// Size in pixels of the legend box for these labels.
+pub(crate) fn legend_box_px(labels: &[&str]) -> (u32, u32) {
+    ensure_fonts();
+    let font = (FONT, LEGEND_PX).into_font();
+    let w = labels
+        .iter()
+        .map(|l| {
+            font.box_size(l)
+                .map_or(12 * l.chars().count() as u32, |b| b.0)
+        })
+        .max()
+        .unwrap_or(0);
+    let line = (f64::from(LEGEND_PX) * 1.3).ceil() as u32;
+    (
+        w + LEGEND_GLYPH + 2 * LEGEND_MARGIN,
+        line * labels.len() as u32 + 2 * LEGEND_MARGIN,
+    )
+}
+
+/// The corner whose legend-sized box (fractions of the plot) covers the
+/// fewest `occupied` points, and that number.
 pub(crate) fn legend_corner(
     occupied: &[(f64, f64)],
     x: &Axis,
     y: &Axis,
-    entries: usize,
-) -> SeriesLabelPosition {
-    let h = (0.08 * entries as f64 + 0.06).clamp(0.15, 0.6);
-    let w = 0.42;
+    (w, h): (f64, f64),
+) -> (SeriesLabelPosition, usize) {
+    let (w, h) = (w + 0.02, h + 0.02);
     let corners = [
-        (SeriesLabelPosition::UpperRight, (1.0 - w, 1.0), (1.0 - h, 1.0)),
+        (
+            SeriesLabelPosition::UpperRight,
+            (1.0 - w, 1.0),
+            (1.0 - h, 1.0),
+        ),
         (SeriesLabelPosition::UpperLeft, (0.0, w), (1.0 - h, 1.0)),
         (SeriesLabelPosition::LowerRight, (1.0 - w, 1.0), (0.0, h)),
         (SeriesLabelPosition::LowerLeft, (0.0, w), (0.0, h)),
     ];
-    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
     for (pos, (x0, x1), (y0, y1)) in corners {
         let count = occupied
             .iter()
@@ -392,11 +452,11 @@ pub(crate) fn legend_corner(
                 fx >= x0 && fx <= x1 && fy >= y0 && fy <= y1
             })
             .count();
-        if count < best.0 {
-            best = (count, pos);
+        if count < best.1 {
+            best = (pos, count);
         }
     }
-    best.1
+    best
 }
 
 /// Samples a polyline (plot coordinates) densely, for the legend placement.
@@ -411,7 +471,43 @@ pub(crate) fn densify(points: &[(f64, f64)], out: &mut Vec<(f64, f64)>) {
     }
 }
 
-pub(crate) type Coord = Cartesian2d<WithKeyPoints<RangedCoordf64>, WithKeyPoints<RangedCoordf64>>;
+/// A linear `f64` plotters axis with our own major (labelled) and minor ticks.
+#[derive(Debug, Clone)]
+pub(crate) struct PlotRange {
+    lo: f64,
+    hi: f64,
+    major: Vec<f64>,
+    minor: Vec<f64>,
+}
+
+impl Ranged for PlotRange {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        let frac = (v - self.lo) / (self.hi - self.lo);
+        let len = f64::from(limit.1 - limit.0);
+        if !frac.is_finite() {
+            return if frac > 0.0 { limit.1 } else { limit.0 };
+        }
+        // Saturating cast keeps far-away points far away (clipped later).
+        limit.0 + (len * frac + 1e-3).floor().clamp(-1e7, 1e7) as i32
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.minor.clone()
+        } else {
+            self.major.clone()
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+pub(crate) type Coord = Cartesian2d<PlotRange, PlotRange>;
 pub(crate) type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Coord>;
 pub(crate) type Root<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
 pub(crate) type DrawResult<T> =
@@ -452,7 +548,7 @@ impl Frame {
 }
 
 /// Builds the chart (title, mesh, axis labels) on `root`.
-pub(crate) fn build_chart<'a, 'b>(
+pub(crate) fn build_chart<'a, 'b: 'a>(
     root: &'a Root<'b>,
     title: &str,
     x: &'a Axis,
@@ -461,6 +557,21 @@ pub(crate) fn build_chart<'a, 'b>(
     y_desc: &str,
 ) -> DrawResult<Chart<'a, 'b>> {
     let frame = Frame::measure(root, x, y, !title.is_empty())?;
+    build_chart_in(root, title, x, y, x_desc, y_desc, frame, true)
+}
+
+/// [`build_chart`] with a given frame, and the grid optional.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn build_chart_in<'a, 'b: 'a>(
+    root: &'a Root<'b>,
+    title: &str,
+    x: &'a Axis,
+    y: &'a Axis,
+    x_desc: &str,
+    y_desc: &str,
+    frame: Frame,
+    grid: bool,
+) -> DrawResult<Chart<'a, 'b>> {
     let mut builder = ChartBuilder::on(root);
     builder
         .margin_top(frame.top)
@@ -475,9 +586,11 @@ pub(crate) fn build_chart<'a, 'b>(
     let mut chart = builder.build_cartesian_2d(x.coord(), y.coord())?;
     let xf = |v: &f64| x.label(*v);
     let yf = |v: &f64| y.label(*v);
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
+    let mut mesh = chart.configure_mesh();
+    if !grid {
+        mesh.disable_mesh();
+    }
+    mesh.x_desc(x_desc)
         .y_desc(y_desc)
         .x_label_formatter(&xf)
         .y_label_formatter(&yf)
@@ -492,8 +605,8 @@ pub(crate) fn build_chart<'a, 'b>(
 }
 
 /// Draws the box around the plot and the legend (if any entries and wanted).
-pub(crate) fn finish_chart(
-    chart: &mut Chart<'_, '_>,
+pub(crate) fn finish_chart<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
     x: &Axis,
     y: &Axis,
     legend: Option<SeriesLabelPosition>,
@@ -506,8 +619,8 @@ pub(crate) fn finish_chart(
         chart
             .configure_series_labels()
             .position(pos)
-            .margin(14)
-            .legend_area_size(44)
+            .margin(LEGEND_MARGIN)
+            .legend_area_size(LEGEND_GLYPH)
             .label_font(text_style(LEGEND_PX))
             .background_style(WHITE.mix(0.92))
             .border_style(RGBColor(150, 150, 150))
@@ -526,7 +639,7 @@ mod tests {
         assert_eq!(major.len(), 6);
         assert_eq!(labels[1].1, "0.2");
         let (_, _, labels) = linear_ticks(-1.0e-4, 1.0e-4, 6.0);
-        assert!(labels.iter().any(|(_, s)| s.contains("×10⁻⁵")), "{labels:?}");
+        assert!(labels.iter().any(|(_, s)| s == "0.25×10⁻⁴"), "{labels:?}");
         assert!(labels.iter().any(|(_, s)| s == "0"), "{labels:?}");
     }
 

@@ -451,3 +451,22 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 }
+
+impl<const D: usize> Simulation<D> {
+    /// Smallest distance between two particles (ghosts excluded) at the last
+    /// evaluation: the tensile-instability clumping monitor.
+    pub fn min_pair_distance(&self) -> f64 {
+        let n = self.state.len();
+        (0..n)
+            .into_par_iter()
+            .map(|i| {
+                self.neighbours
+                    .of(i)
+                    .iter()
+                    .filter(|&&j| (j as usize) < n)
+                    .map(|&j| (self.view.position[i] - self.view.position[j as usize]).norm())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .reduce(|| f64::INFINITY, f64::min)
+    }
+}

@@ -68,14 +68,22 @@ mod tests {
     #[test]
     fn steel_longitudinal_speed() {
         // 304 stainless: K = ρ0 C0² = 7900 · 4570², μ = 77 GPa (Steinberg) → 5820.7 m/s.
-        assert_relative_eq!(longitudinal_speed(7900.0 * 4570f64.powi(2), 77e9, 7900.0), 5820.7, max_relative = 1e-4);
+        assert_relative_eq!(
+            longitudinal_speed(7900.0 * 4570f64.powi(2), 77e9, 7900.0),
+            5820.7,
+            max_relative = 1e-4
+        );
     }
 
     #[test]
     fn alpha_hand_value() {
         // c_g = 2328, m = 2.63: 8π · 2328³ · 8.8e10 / (3.63 · 4.63 · 5.63) = 2.949e20 s⁻³.
         let a = grady_kipp_alpha(2328.0, K, 2.63);
-        assert_relative_eq!(a, 8.0 * std::f64::consts::PI * 2328f64.powi(3) * K / 94.622847, max_relative = 1e-7);
+        assert_relative_eq!(
+            a,
+            8.0 * std::f64::consts::PI * 2328f64.powi(3) * K / 94.622847,
+            max_relative = 1e-7
+        );
         assert_relative_eq!(a, 2.949e20, max_relative = 1e-3);
     }
 
@@ -99,7 +107,11 @@ mod tests {
         assert_relative_eq!(rod_strain_rate(10.0, 0.2), 100.0);
         let l10 = grady_kipp_fragment_size(C_L, K, 2.63, 100.0);
         let l100 = grady_kipp_fragment_size(C_L, K, 2.63, 1000.0);
-        assert_relative_eq!(expected_breaks(0.2, l10), 0.2 / 0.08118 - 1.0, max_relative = 1e-3);
+        assert_relative_eq!(
+            expected_breaks(0.2, l10),
+            0.2 / 0.08118 - 1.0,
+            max_relative = 1e-3
+        );
         assert_eq!(break_band(0.2, l10), (1, 2));
         assert_eq!(break_band(0.2, l100), (6, 7));
         assert_eq!(break_band(0.2, 0.5), (0, 0));

@@ -19,7 +19,9 @@ pub fn l1_error(
         .iter()
         .zip(values)
         .filter(|(x, _)| (a..=b).contains(*x))
-        .fold((0.0, 0usize), |(s, n), (&x, &v)| (s + (v - reference(x)).abs(), n + 1));
+        .fold((0.0, 0usize), |(s, n), (&x, &v)| {
+            (s + (v - reference(x)).abs(), n + 1)
+        });
     (n > 0).then(|| sum / n as f64)
 }
 
@@ -88,7 +90,11 @@ pub fn relative_error(value: f64, reference: f64) -> f64 {
 /// s_{i+1}) and, if `downward`, also downward ones (s_i ≥ 0 > s_{i+1}). Zero counts as
 /// non-negative, so a sample exactly at zero is not counted twice.
 fn zero_crossings(times: &[f64], signal: &[f64], downward: bool) -> Vec<f64> {
-    assert_eq!(times.len(), signal.len(), "times and signal differ in length");
+    assert_eq!(
+        times.len(),
+        signal.len(),
+        "times and signal differ in length"
+    );
     let mut out = Vec::new();
     for i in 1..times.len() {
         let (s0, s1) = (signal[i - 1], signal[i]);
@@ -126,10 +132,21 @@ mod tests {
     #[test]
     fn l1_of_known_offset_and_window() {
         let xs: Vec<f64> = (0..11).map(|i| i as f64 * 0.1).collect();
-        let vals: Vec<f64> = xs.iter().map(|x| x * x + if *x < 0.45 { 0.1 } else { -0.3 }).collect();
+        let vals: Vec<f64> = xs
+            .iter()
+            .map(|x| x * x + if *x < 0.45 { 0.1 } else { -0.3 })
+            .collect();
         // Window [0, 0.4] holds 5 points each off by 0.1; [0.5, 1] holds 6 off by 0.3.
-        assert_relative_eq!(l1_error(&xs, &vals, |x| x * x, (0.0, 0.4)).unwrap(), 0.1, epsilon = 1e-12);
-        assert_relative_eq!(l1_error(&xs, &vals, |x| x * x, (0.5, 1.0)).unwrap(), 0.3, epsilon = 1e-12);
+        assert_relative_eq!(
+            l1_error(&xs, &vals, |x| x * x, (0.0, 0.4)).unwrap(),
+            0.1,
+            epsilon = 1e-12
+        );
+        assert_relative_eq!(
+            l1_error(&xs, &vals, |x| x * x, (0.5, 1.0)).unwrap(),
+            0.3,
+            epsilon = 1e-12
+        );
         assert_relative_eq!(
             l1_error(&xs, &vals, |x| x * x, (0.0, 1.0)).unwrap(),
             (5.0 * 0.1 + 6.0 * 0.3) / 11.0,
@@ -145,7 +162,11 @@ mod tests {
         assert_relative_eq!(observed_order(&hs, &errs), 1.7, epsilon = 1e-12);
         // Least squares through (ln h, ln e) = (0,0), (ln 2, ln 2), (ln 4, ln 8):
         // slope = Σ(dx dy)/Σ dx² with x = {0,1,2}·ln2, y = {0,1,3}·ln2 → 1.5.
-        assert_relative_eq!(observed_order(&[1.0, 2.0, 4.0], &[1.0, 2.0, 8.0]), 1.5, epsilon = 1e-12);
+        assert_relative_eq!(
+            observed_order(&[1.0, 2.0, 4.0], &[1.0, 2.0, 8.0]),
+            1.5,
+            epsilon = 1e-12
+        );
         assert!(observed_order(&[0.1], &[1.0]).is_nan());
     }
 
@@ -154,8 +175,16 @@ mod tests {
         // Unsorted input; crossings of 0.5 near x = 0.15 and between 0.8 (1.0) and 0.9 (0.0).
         let xs = [0.9, 0.0, 0.8, 0.1, 0.2, 1.0];
         let vs = [0.0, 0.0, 1.0, 0.0, 1.0, 0.0];
-        assert_relative_eq!(front_position(&xs, &vs, 0.5).unwrap(), 0.85, epsilon = 1e-12);
-        assert_relative_eq!(front_position(&xs, &vs, 0.75).unwrap(), 0.825, epsilon = 1e-12);
+        assert_relative_eq!(
+            front_position(&xs, &vs, 0.5).unwrap(),
+            0.85,
+            epsilon = 1e-12
+        );
+        assert_relative_eq!(
+            front_position(&xs, &vs, 0.75).unwrap(),
+            0.825,
+            epsilon = 1e-12
+        );
         assert!(front_position(&xs, &vs, 2.0).is_none());
     }
 
@@ -172,7 +201,10 @@ mod tests {
         let period = 0.254;
         let dt = 1e-3;
         let times: Vec<f64> = (0..2000).map(|i| i as f64 * dt).collect();
-        let sig: Vec<f64> = times.iter().map(|t| (2.0 * std::f64::consts::PI * t / period + 0.3).sin()).collect();
+        let sig: Vec<f64> = times
+            .iter()
+            .map(|t| (2.0 * std::f64::consts::PI * t / period + 0.3).sin())
+            .collect();
         let p = period_from_crossings(&times, &sig).unwrap();
         assert_relative_eq!(p, period, max_relative = 1e-4);
         let p2 = period_from_all_crossings(&times, &sig).unwrap();
@@ -181,6 +213,10 @@ mod tests {
         let n = (0.6 * period / dt) as usize;
         assert!(period_from_crossings(&times[..n], &sig[..n]).is_none());
         let n = (period / dt) as usize;
-        assert_relative_eq!(period_from_all_crossings(&times[..n], &sig[..n]).unwrap(), period, max_relative = 1e-3);
+        assert_relative_eq!(
+            period_from_all_crossings(&times[..n], &sig[..n]).unwrap(),
+            period,
+            max_relative = 1e-3
+        );
     }
 }

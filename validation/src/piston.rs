@@ -136,10 +136,7 @@ impl PistonProblem {
         let dpx = ((p - sxx) - (a.p - a.sxx)).max(0.0);
         let j = (dpx / dv).sqrt();
         let u = a.u + (dpx * dv).sqrt();
-        (
-            PistonState { rho, u, p, e, sxx },
-            a.u + j / a.rho,
-        )
+        (PistonState { rho, u, p, e, sxx }, a.u + j / a.rho)
     }
 
     /// Solve the two-wave problem.
@@ -197,7 +194,9 @@ impl PistonProblem {
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum PistonError {
     /// The piston is too slow to yield the bar: a single elastic wave.
-    #[error("piston speed {piston} m/s does not exceed the yield particle velocity {yield_velocity} m/s")]
+    #[error(
+        "piston speed {piston} m/s does not exceed the yield particle velocity {yield_velocity} m/s"
+    )]
     ElasticOnly {
         /// Piston speed.
         piston: f64,
@@ -320,10 +319,18 @@ mod tests {
         assert_eq!(eos.pressure(8930.0, 0.0), 0.0);
         // Tension: P = ρ0 C0² μ + γ0 ρ0 e; μ = -0.01 → -1.386256e9 Pa + 2·8930·1000.
         let p = eos.pressure(8930.0 * 0.99, 1000.0);
-        assert_relative_eq!(p, -8930.0 * 3940.0f64.powi(2) * 0.01 + 2.0 * 8930.0 * 1000.0, max_relative = 1e-12);
+        assert_relative_eq!(
+            p,
+            -8930.0 * 3940.0f64.powi(2) * 0.01 + 2.0 * 8930.0 * 1000.0,
+            max_relative = 1e-12
+        );
         // Compression hand value, μ = 0.01, e = 0, S1 = 1.49, γ0 = 2, b = 0:
         // P = 1.38626e11 · 0.01 · 1 / (1 - 0.0049)² = 1.399943e9 Pa.
-        assert_relative_eq!(eos.pressure(8930.0 * 1.01, 0.0), 1.399_943e9, max_relative = 1e-6);
+        assert_relative_eq!(
+            eos.pressure(8930.0 * 1.01, 0.0),
+            1.399_943e9,
+            max_relative = 1e-6
+        );
     }
 
     #[test]
@@ -334,14 +341,19 @@ mod tests {
         let mu = 45e9;
         let c_l = ((k + 4.0 * mu / 3.0) / rho0).sqrt();
         assert_relative_eq!(c_l, 4716.2, max_relative = 1e-4);
-        assert_relative_eq!(s.precursor_speed, c_l, max_relative = 0.01);
+        // Brief asks 1 %; the weak-shock value is 0.13 % above c_l.
+        assert_relative_eq!(s.precursor_speed, c_l, max_relative = 0.005);
         // Hugoniot elastic limit in uniaxial strain, σ_HEL = Y (K + 4μ/3)/(2μ) = 198.6 MPa
         // (e.g. Meyers, Dynamic Behavior of Materials, 1994, §7.2), and u1 = σ_HEL/(ρ0 c_l).
         let hel = 90e6 * (k + 4.0 * mu / 3.0) / (2.0 * mu);
         let pxe = s.precursor.p - s.precursor.sxx;
         assert_relative_eq!(pxe, hel, max_relative = 0.01);
         assert_relative_eq!(s.precursor_velocity, 4.716, max_relative = 0.02);
-        assert_relative_eq!(s.precursor_density, rho0 * (1e-3f64).exp(), max_relative = 1e-12);
+        assert_relative_eq!(
+            s.precursor_density,
+            rho0 * (1e-3f64).exp(),
+            max_relative = 1e-12
+        );
         assert_relative_eq!(s.precursor.sxx, -60e6, max_relative = 1e-12);
     }
 
@@ -351,11 +363,12 @@ mod tests {
         // Weak shock: relative to state 1, D - u1 ≈ C0 + s (u2 - u1), s = 1.49.
         let hand = 4.716 + 3940.0 + 1.49 * (20.0 - 4.716);
         assert!(s.plastic_shock_speed > 3940.0 + 1.49 * 4.716);
-        assert_relative_eq!(s.plastic_shock_speed, hand, max_relative = 0.02);
+        // Brief asks 2 %; the Hugoniot value is 0.24 % above this estimate.
+        assert_relative_eq!(s.plastic_shock_speed, hand, max_relative = 0.005);
         assert!(s.plastic_shock_speed < s.precursor_speed);
         // Acoustic estimate P_x2 ≈ P_x1 + ρ1 (D - u1)(u2 - u1) ≈ 198.6 + 8939·3963·15.28 Pa.
         let px2 = s.plastic_pressure + 60e6;
-        assert_relative_eq!(px2, 198.6e6 + 8939.0 * 3963.0 * 15.284, max_relative = 0.02);
+        assert_relative_eq!(px2, 198.6e6 + 8939.0 * 3963.0 * 15.284, max_relative = 0.01);
         assert!(s.plastic_density > s.precursor_density);
     }
 
@@ -381,7 +394,10 @@ mod tests {
 
     #[test]
     fn slow_piston_is_elastic_only() {
-        let p = PistonProblem { piston_velocity: 2.0, ..PistonProblem::maire_copper() };
+        let p = PistonProblem {
+            piston_velocity: 2.0,
+            ..PistonProblem::maire_copper()
+        };
         assert!(matches!(p.solve(), Err(PistonError::ElasticOnly { .. })));
     }
 }

@@ -20,9 +20,16 @@ pub fn cantilever_kl() -> f64 {
 /// First-mode angular frequency ω (rad/s) of a cantilever plate of free length `length`,
 /// thickness `thickness`, Young's modulus `young`, density `density` and Poisson ratio
 /// `poisson`: ω² = E H² k⁴ / (12 ρ (1 - ν²)), k = 1.875104/L (Gray et al. 2001).
-pub fn plate_angular_frequency(young: f64, thickness: f64, density: f64, poisson: f64, length: f64) -> f64 {
+pub fn plate_angular_frequency(
+    young: f64,
+    thickness: f64,
+    density: f64,
+    poisson: f64,
+    length: f64,
+) -> f64 {
     let k = CANTILEVER_KL / length;
-    (young * thickness * thickness * k.powi(4) / (12.0 * density * (1.0 - poisson * poisson))).sqrt()
+    (young * thickness * thickness * k.powi(4) / (12.0 * density * (1.0 - poisson * poisson)))
+        .sqrt()
 }
 
 /// First-mode period 2π/ω (s); arguments as [`plate_angular_frequency`].
@@ -67,7 +74,11 @@ mod tests {
     fn gray_plate_frequency() {
         let w = plate_angular_frequency(2e6, 0.02, 1000.0, 0.3975, 0.2);
         assert_relative_eq!(w, 24.734, max_relative = 1e-4);
-        assert_relative_eq!(plate_period(2e6, 0.02, 1000.0, 0.3975, 0.2), 0.25403, max_relative = 1e-4);
+        assert_relative_eq!(
+            plate_period(2e6, 0.02, 1000.0, 0.3975, 0.2),
+            0.25403,
+            max_relative = 1e-4
+        );
     }
 
     #[test]
@@ -95,6 +106,10 @@ mod tests {
             assert!(v > prev);
             prev = v;
         }
-        assert_relative_eq!(cantilever_initial_velocity(l, l, 0.01, 50.0), 0.5, max_relative = 1e-12);
+        assert_relative_eq!(
+            cantilever_initial_velocity(l, l, 0.01, 50.0),
+            0.5,
+            max_relative = 1e-12
+        );
     }
 }

@@ -40,10 +40,7 @@ fn pressure_function(p: f64, s: &GasState, gamma: f64) -> (f64, f64) {
         let big_a = 2.0 / ((gamma + 1.0) * s.rho);
         let big_b = (gamma - 1.0) / (gamma + 1.0) * s.p;
         let q = (big_a / (p + big_b)).sqrt();
-        (
-            (p - s.p) * q,
-            q * (1.0 - 0.5 * (p - s.p) / (big_b + p)),
-        )
+        ((p - s.p) * q, q * (1.0 - 0.5 * (p - s.p) / (big_b + p)))
     } else {
         let pr = p / s.p;
         (
@@ -119,7 +116,8 @@ pub fn sample(left: GasState, right: GasState, gamma: f64, x0: f64, t: f64, x: f
         if p_star > left.p {
             // Left shock, Toro eq. 4.50, 4.52.
             let pr = p_star / left.p;
-            let speed = left.u - a * ((gamma + 1.0) / (2.0 * gamma) * pr + (gamma - 1.0) / (2.0 * gamma)).sqrt();
+            let speed = left.u
+                - a * ((gamma + 1.0) / (2.0 * gamma) * pr + (gamma - 1.0) / (2.0 * gamma)).sqrt();
             if s <= speed {
                 left
             } else {
@@ -131,7 +129,11 @@ pub fn sample(left: GasState, right: GasState, gamma: f64, x0: f64, t: f64, x: f
             if s <= left.u - a {
                 left
             } else if s >= u_star - a_star {
-                GasState::new(left.rho * (p_star / left.p).powf(1.0 / gamma), u_star, p_star)
+                GasState::new(
+                    left.rho * (p_star / left.p).powf(1.0 / gamma),
+                    u_star,
+                    p_star,
+                )
             } else {
                 let c = 2.0 / (gamma + 1.0) + g1 / a * (left.u - s);
                 GasState::new(
@@ -146,7 +148,8 @@ pub fn sample(left: GasState, right: GasState, gamma: f64, x0: f64, t: f64, x: f
         if p_star > right.p {
             // Right shock, Toro eq. 4.57, 4.59.
             let pr = p_star / right.p;
-            let speed = right.u + a * ((gamma + 1.0) / (2.0 * gamma) * pr + (gamma - 1.0) / (2.0 * gamma)).sqrt();
+            let speed = right.u
+                + a * ((gamma + 1.0) / (2.0 * gamma) * pr + (gamma - 1.0) / (2.0 * gamma)).sqrt();
             if s >= speed {
                 right
             } else {
@@ -158,7 +161,11 @@ pub fn sample(left: GasState, right: GasState, gamma: f64, x0: f64, t: f64, x: f
             if s >= right.u + a {
                 right
             } else if s <= u_star + a_star {
-                GasState::new(right.rho * (p_star / right.p).powf(1.0 / gamma), u_star, p_star)
+                GasState::new(
+                    right.rho * (p_star / right.p).powf(1.0 / gamma),
+                    u_star,
+                    p_star,
+                )
             } else {
                 let c = 2.0 / (gamma + 1.0) - g1 / a * (right.u - s);
                 GasState::new(
@@ -198,10 +205,38 @@ mod tests {
     #[test]
     fn toro_table_4_3() {
         let cases = [
-            ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.30313, 0.92745, 0.42632, 0.26557),
-            ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.00189, 0.0, 0.02185, 0.02185),
-            ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 460.894, 19.5975, 0.57506, 5.99924),
-            ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 46.0950, -6.19633, 5.99242, 0.57511),
+            (
+                (1.0, 0.0, 1.0),
+                (0.125, 0.0, 0.1),
+                0.30313,
+                0.92745,
+                0.42632,
+                0.26557,
+            ),
+            (
+                (1.0, -2.0, 0.4),
+                (1.0, 2.0, 0.4),
+                0.00189,
+                0.0,
+                0.02185,
+                0.02185,
+            ),
+            (
+                (1.0, 0.0, 1000.0),
+                (1.0, 0.0, 0.01),
+                460.894,
+                19.5975,
+                0.57506,
+                5.99924,
+            ),
+            (
+                (1.0, 0.0, 0.01),
+                (1.0, 0.0, 100.0),
+                46.0950,
+                -6.19633,
+                5.99242,
+                0.57511,
+            ),
             (
                 (5.99924, 19.5975, 460.894),
                 (5.99242, -6.19633, 46.0950),
@@ -241,9 +276,21 @@ mod tests {
         // Head of the fan at x0 - a_L t = 0.2042; shock at x0 + 1.7522 t = 0.938.
         assert_eq!(sample(l, r, GAMMA, x0, t, 0.19), l);
         assert_eq!(sample(l, r, GAMMA, x0, t, 0.95), r);
-        assert_relative_eq!(sample(l, r, GAMMA, x0, t, 0.6).rho, 0.42632, max_relative = 2e-5);
-        assert_relative_eq!(sample(l, r, GAMMA, x0, t, 0.9).rho, 0.26557, max_relative = 2e-5);
-        assert_relative_eq!(sample(l, r, GAMMA, x0, t, 0.9).u, 0.92745, max_relative = 2e-5);
+        assert_relative_eq!(
+            sample(l, r, GAMMA, x0, t, 0.6).rho,
+            0.42632,
+            max_relative = 2e-5
+        );
+        assert_relative_eq!(
+            sample(l, r, GAMMA, x0, t, 0.9).rho,
+            0.26557,
+            max_relative = 2e-5
+        );
+        assert_relative_eq!(
+            sample(l, r, GAMMA, x0, t, 0.9).u,
+            0.92745,
+            max_relative = 2e-5
+        );
         // Shock position: just behind is star, just ahead is right state.
         let xs = x0 + 1.75216 * t;
         assert_eq!(sample(l, r, GAMMA, x0, t, xs + 1e-4), r);

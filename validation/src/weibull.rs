@@ -100,13 +100,16 @@ pub fn zero_truncated_poisson_lambda(mean: f64) -> f64 {
 /// the sum, for any λ. With λ chosen so that the zero-truncated mean
 /// λ/(1 - e^(-λ)) equals (T - 1)/(N - 1), the sum condition becomes irrelevant for the
 /// histogram as N → ∞ (equivalence of ensembles; error O(1/N)). Hence
-/// E[n_c] ≈ (N - 1) λ^c e^(-λ)/(c! (1 - e^(-λ))) + [c = 1]. The histogram sums to N and
+/// E(n_c) ≈ (N - 1) λ^c e^(-λ)/(c! (1 - e^(-λ))) + [c = 1]. The histogram sums to N and
 /// its first moment to T (to the truncation of the tail at 1e-9 nodes).
 ///
 /// # Panics
 /// If `n_flaws < n_nodes`.
 pub fn flaws_per_node_expected(n_nodes: usize, n_flaws: usize) -> Vec<f64> {
-    assert!(n_flaws >= n_nodes, "fewer flaws than nodes cannot cover every node");
+    assert!(
+        n_flaws >= n_nodes,
+        "fewer flaws than nodes cannot cover every node"
+    );
     if n_nodes == 0 {
         return Vec::new();
     }
@@ -171,7 +174,15 @@ pub fn chi_square_test_with_constraints(
     }
     let stat: f64 = bins
         .iter()
-        .map(|&(o, e)| if e > 0.0 { (o - e).powi(2) / e } else if o == 0.0 { 0.0 } else { f64::INFINITY })
+        .map(|&(o, e)| {
+            if e > 0.0 {
+                (o - e).powi(2) / e
+            } else if o == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        })
         .sum();
     let dof = bins.len().saturating_sub(1 + extra_constraints);
     let p = if dof == 0 {
@@ -199,7 +210,10 @@ mod tests {
     struct Lcg(u64);
     impl Lcg {
         fn uniform(&mut self) -> f64 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (self.0 >> 11) as f64 / (1u64 << 53) as f64
         }
     }
@@ -259,25 +273,35 @@ mod tests {
         assert_eq!(kolmogorov_q(0.0), 1.0);
         assert!(kolmogorov_q(0.1) > 1.0 - 1e-12);
         // Both series agree where they are switched.
-        assert_relative_eq!(1.0 - kolmogorov_cdf_small(1.18), kolmogorov_q_large(1.18), epsilon = 1e-12);
+        assert_relative_eq!(
+            1.0 - kolmogorov_cdf_small(1.18),
+            kolmogorov_q_large(1.18),
+            epsilon = 1e-12
+        );
     }
 
     #[test]
     fn ks_accepts_exact_quantiles_and_rejects_wrong_exponent() {
         let n = 16_000;
-        let eps: Vec<f64> = (1..=n).map(|j| (j as f64 / (K * VOL)).powf(1.0 / M)).collect();
+        let eps: Vec<f64> = (1..=n)
+            .map(|j| (j as f64 / (K * VOL)).powf(1.0 / M))
+            .collect();
         let eps_max = eps[n - 1];
         let (d, p) = ks_test_power_law(&eps, eps_max, M);
         assert_relative_eq!(d, 1.0 / n as f64, max_relative = 1e-9);
         assert!(p > 0.9);
         // Quantiles of a law with exponent 1.1 m, tested against m.
-        let wrong: Vec<f64> = (1..=n).map(|j| eps_max * ((j as f64 - 0.5) / n as f64).powf(1.0 / (1.1 * M))).collect();
+        let wrong: Vec<f64> = (1..=n)
+            .map(|j| eps_max * ((j as f64 - 0.5) / n as f64).powf(1.0 / (1.1 * M)))
+            .collect();
         let (d, p) = ks_test_power_law(&wrong, eps_max, M);
         assert!(d > 0.02, "D = {d}");
         assert!(p < 1e-3);
         // A random sample from the right law is accepted.
         let mut rng = Lcg(7);
-        let random: Vec<f64> = (0..n).map(|_| eps_max * rng.uniform().powf(1.0 / M)).collect();
+        let random: Vec<f64> = (0..n)
+            .map(|_| eps_max * rng.uniform().powf(1.0 / M))
+            .collect();
         assert!(ks_test_power_law(&random, eps_max, M).1 > 0.01);
         assert!(ks_test_power_law(&[], eps_max, M).0.is_nan());
     }
@@ -285,10 +309,18 @@ mod tests {
     #[test]
     fn zero_truncated_lambda() {
         // λ = 2: mean 2/(1 - e^-2) = 2.313035.
-        assert_relative_eq!(zero_truncated_poisson_lambda(2.0 / (1.0 - (-2f64).exp())), 2.0, max_relative = 1e-12);
+        assert_relative_eq!(
+            zero_truncated_poisson_lambda(2.0 / (1.0 - (-2f64).exp())),
+            2.0,
+            max_relative = 1e-12
+        );
         assert_eq!(zero_truncated_poisson_lambda(1.0), 0.0);
         // Near 1 the mean is 1 + λ/2 + O(λ²).
-        assert_relative_eq!(zero_truncated_poisson_lambda(1.0 + 5e-4), 1e-3, max_relative = 1e-3);
+        assert_relative_eq!(
+            zero_truncated_poisson_lambda(1.0 + 5e-4),
+            1e-3,
+            max_relative = 1e-3
+        );
     }
 
     #[test]
@@ -311,7 +343,11 @@ mod tests {
         assert_eq!(dof, 2);
         assert_relative_eq!(p, (-5f64).exp(), max_relative = 1e-9);
         // Pooling at 5: (5,5), (10,11), (12+1+2, 10+2+2) → χ² = 1/11 + 1/14, 2 dof.
-        let (s, dof, p) = chi_square_test(&[2.0, 3.0, 10.0, 12.0, 1.0, 2.0], &[1.0, 4.0, 11.0, 10.0, 2.0, 2.0], 5.0);
+        let (s, dof, p) = chi_square_test(
+            &[2.0, 3.0, 10.0, 12.0, 1.0, 2.0],
+            &[1.0, 4.0, 11.0, 10.0, 2.0, 2.0],
+            5.0,
+        );
         assert_relative_eq!(s, 1.0 / 11.0 + 1.0 / 14.0, epsilon = 1e-12);
         assert_eq!(dof, 2);
         assert_relative_eq!(p, (-s / 2.0).exp(), max_relative = 1e-9);
@@ -341,9 +377,17 @@ mod tests {
         assert_eq!(coupon_collector_expected_total(1), 1.0);
         assert_relative_eq!(coupon_collector_expected_total(2), 3.0, epsilon = 1e-12);
         // 10 H_10 = 10 · 7381/2520.
-        assert_relative_eq!(coupon_collector_expected_total(10), 73810.0 / 2520.0, epsilon = 1e-12);
+        assert_relative_eq!(
+            coupon_collector_expected_total(10),
+            73810.0 / 2520.0,
+            epsilon = 1e-12
+        );
         let n = 1_000_000.0f64;
         let asym = n * n.ln() + 0.577_215_664_901_532_9 * n + 0.5;
-        assert_relative_eq!(coupon_collector_expected_total(1_000_000), asym, max_relative = 1e-10);
+        assert_relative_eq!(
+            coupon_collector_expected_total(1_000_000),
+            asym,
+            max_relative = 1e-10
+        );
     }
 }

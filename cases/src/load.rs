@@ -1,0 +1,612 @@
+//! Reading a case file and the material library, applying tiers and `--set`
+//! overrides, and refusing unphysical values.
+
+use crate::error::{CaseError, line_of_key};
+use crate::spec::*;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A case ready to build: the validated spec, the materials it uses and where it came from.
+#[derive(Clone, Debug)]
+pub struct LoadedCase {
+    pub path: PathBuf,
+    pub source: String,
+    pub spec: CaseSpec,
+    /// Every material the bodies name, resolved from the case or the library.
+    pub materials: BTreeMap<String, MaterialSpec>,
+}
+
+/// The material library shipped in `cases/materials.toml`.
+pub fn default_library_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("materials.toml")
+}
+
+/// Folder of the shipped case files.
+pub fn default_case_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
+}
+
+pub fn read_library(path: &Path) -> Result<BTreeMap<String, MaterialSpec>, CaseError> {
+    let source = std::fs::read_to_string(path)
+        .map_err(|e| CaseError::new(path, "", format!("cannot read the material library: {e}")))?;
+    toml::from_str(&source).map_err(|e| CaseError::from_toml(path, &source, &e))
+}
+
+/// Reads `path`, applies the overrides of `tier` (if any) and then `overrides`
+/// (`key=value` strings), and validates the result.
+pub fn load_case(
+    path: &Path,
+    tier: Option<&str>,
+    overrides: &[String],
+) -> Result<LoadedCase, CaseError> {
+    let source = std::fs::read_to_string(path)
+        .map_err(|e| CaseError::new(path, "", format!("cannot read the case file: {e}")))?;
+    let spec: CaseSpec =
+        toml::from_str(&source).map_err(|e| CaseError::from_toml(path, &source, &e))?;
+    let mut pairs: Vec<(String, toml::Value)> = Vec::new();
+    if let Some(tier) = tier {
+        match spec.tiers.get(tier) {
+            Some(table) => pairs.extend(table.iter().map(|(k, v)| (k.clone(), v.clone()))),
+            None if tier == "full" || tier == "quick" => {}
+            None => {
+                let known: Vec<&str> = spec.tiers.keys().map(String::as_str).collect();
+                return Err(CaseError::new(
+                    path,
+                    "tiers",
+                    format!("no tier `{tier}`; this case has {known:?}"),
+                ));
+            }
+        }
+    }
+    for o in overrides {
+        let (k, v) = o.split_once('=').ok_or_else(|| {
+            CaseError::new(
+                path,
+                o.as_str(),
+                "an override is written key=value, e.g. --set resolution.nx=200",
+            )
+        })?;
+        pairs.push((k.trim().to_string(), parse_value(v.trim())));
+    }
+    let spec = if pairs.is_empty() {
+        spec
+    } else {
+        apply_overrides(path, &spec, &pairs)?
+    };
+    let library = read_library(&default_library_path())?;
+    let materials = resolve_materials(path, &source, &spec, &library)?;
+    validate(path, &source, &spec, &materials)?;
+    Ok(LoadedCase {
+        path: path.to_path_buf(),
+        source,
+        spec,
+        materials,
+    })
+}
+
+/// A command-line value as TOML: numbers, booleans and arrays as such, anything else a string.
+pub fn parse_value(text: &str) -> toml::Value {
+    let doc = format!("v = {text}");
+    match toml::from_str::<toml::Table>(&doc) {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(text.to_string())),
+        Err(_) => toml::Value::String(text.to_string()),
+    }
+}
+
+fn apply_overrides(
+    path: &Path,
+    spec: &CaseSpec,
+    pairs: &[(String, toml::Value)],
+) -> Result<CaseSpec, CaseError> {
+    let mut root = toml::Value::try_from(spec)
+        .map_err(|e| CaseError::new(path, "", format!("internal: {e}")))?;
+    for (key, value) in pairs {
+        set_path(path, &mut root, key, value.clone())?;
+    }
+    root.try_into::<CaseSpec>().map_err(|e| {
+        let msg = e.message().trim().replace('\n', " ");
+        let keys: Vec<&str> = pairs.iter().map(|(k, _)| k.as_str()).collect();
+        CaseError::new(path, keys.join(", "), format!("after the overrides: {msg}"))
+    })
+}
+
+fn set_path(
+    path: &Path,
+    root: &mut toml::Value,
+    key: &str,
+    value: toml::Value,
+) -> Result<(), CaseError> {
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut node = root;
+    for (depth, part) in parts.iter().enumerate() {
+        let last = depth + 1 == parts.len();
+        let here = parts[..=depth].join(".");
+        node = match node {
+            toml::Value::Table(t) => {
+                if last {
+                    let value = match t.get(*part) {
+                        // An integer given for a float field stays a float.
+                        Some(toml::Value::Float(_)) => match value {
+                            toml::Value::Integer(i) => toml::Value::Float(i as f64),
+                            v => v,
+                        },
+                        Some(_) => value,
+                        None if t.is_empty() => value,
+                        None => {
+                            // Optional keys may be absent; the schema check after the
+                            // overrides refuses names it does not know.
+                            value
+                        }
+                    };
+                    t.insert(part.to_string(), value);
+                    return Ok(());
+                }
+                if !t.contains_key(*part) {
+                    let known: Vec<&str> = t.keys().map(String::as_str).collect();
+                    return Err(CaseError::new(
+                        path,
+                        here,
+                        format!("no such key; here the case has {known:?}"),
+                    ));
+                }
+                t.get_mut(*part).unwrap()
+            }
+            toml::Value::Array(a) => {
+                let idx: usize = part.parse().map_err(|_| {
+                    CaseError::new(
+                        path,
+                        here.clone(),
+                        format!("is a list: index it by number 0..{}", a.len()),
+                    )
+                })?;
+                let len = a.len();
+                if idx >= len {
+                    return Err(CaseError::new(
+                        path,
+                        here,
+                        format!("index out of range: the list has {len} entries"),
+                    ));
+                }
+                if last {
+                    a[idx] = value;
+                    return Ok(());
+                }
+                &mut a[idx]
+            }
+            _ => {
+                return Err(CaseError::new(
+                    path,
+                    here,
+                    "is a value, not a table: it has no keys below it",
+                ));
+            }
+        };
+    }
+    Ok(())
+}
+
+fn resolve_materials(
+    path: &Path,
+    source: &str,
+    spec: &CaseSpec,
+    library: &BTreeMap<String, MaterialSpec>,
+) -> Result<BTreeMap<String, MaterialSpec>, CaseError> {
+    let mut used = BTreeMap::new();
+    for (k, body) in spec.bodies.iter().enumerate() {
+        let m = spec
+            .materials
+            .get(&body.material)
+            .or_else(|| library.get(&body.material))
+            .ok_or_else(|| {
+                let mut known: Vec<&str> = library
+                    .keys()
+                    .chain(spec.materials.keys())
+                    .map(String::as_str)
+                    .collect();
+                known.sort();
+                CaseError::new(
+                    path,
+                    format!("bodies.{k}.material"),
+                    format!(
+                        "unknown material `{}`; known: {}",
+                        body.material,
+                        known.join(", ")
+                    ),
+                )
+                .at_line(line_of_key(source, "material"))
+            })?;
+        used.insert(body.material.clone(), m.clone());
+    }
+    Ok(used)
+}
+
+fn positive(path: &Path, source: &str, key: &str, value: f64, what: &str) -> Result<(), CaseError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(
+            CaseError::new(path, key, format!("must be a positive {what}, got {value}"))
+                .at_line(line_of_key(source, key)),
+        )
+    }
+}
+
+/// Refuses unphysical or inconsistent values with the key that holds them.
+pub fn validate(
+    path: &Path,
+    source: &str,
+    spec: &CaseSpec,
+    materials: &BTreeMap<String, MaterialSpec>,
+) -> Result<(), CaseError> {
+    let err = |key: &str, msg: String| {
+        Err(CaseError::new(path, key, msg).at_line(line_of_key(source, key)))
+    };
+    let dim = spec.case.dimension;
+    if !(1..=2).contains(&dim) {
+        return err(
+            "case.dimension",
+            format!("must be 1 (uniaxial strain) or 2 (plane strain), got {dim}"),
+        );
+    }
+    positive(path, source, "time.end", spec.time.end, "time in seconds")?;
+    for (k, &t) in spec.time.snapshots.iter().enumerate() {
+        if !(0.0..=spec.time.end).contains(&t) {
+            return err(
+                "time.snapshots",
+                format!(
+                    "snapshot {k} at {t} s is outside [0, time.end = {}]",
+                    spec.time.end
+                ),
+            );
+        }
+    }
+    if let Some(dt) = spec.time.history_interval {
+        positive(path, source, "time.history_interval", dt, "time in seconds")?;
+    }
+    if spec.resolution.nx == 0 {
+        return err("resolution.nx", "must be at least 1 particle".into());
+    }
+    if spec.resolution.ny == Some(0) {
+        return err("resolution.ny", "must be at least 1 particle".into());
+    }
+    positive(
+        path,
+        source,
+        "resolution.length",
+        spec.resolution.length,
+        "length in metres",
+    )?;
+    if let Some(h) = spec.resolution.height {
+        positive(path, source, "resolution.height", h, "length in metres")?;
+    }
+    positive(
+        path,
+        source,
+        "numerics.h_over_spacing",
+        spec.numerics.h_over_spacing,
+        "ratio (1.2-1.5 for the cubic spline)",
+    )?;
+    if !(spec.numerics.cfl > 0.0 && spec.numerics.cfl <= 1.0) {
+        return err(
+            "numerics.cfl",
+            format!("must lie in (0, 1], got {}", spec.numerics.cfl),
+        );
+    }
+    if !spec.physics.packages.contains(&PackageName::Hydro) {
+        return err(
+            "physics.packages",
+            "must include \"hydro\" (continuity, momentum and energy)".into(),
+        );
+    }
+    if spec.physics.packages.contains(&PackageName::Plasticity)
+        && !spec
+            .physics
+            .packages
+            .contains(&PackageName::DeviatoricStress)
+    {
+        return err(
+            "physics.packages",
+            "\"plasticity\" needs \"deviatoric_stress\"".into(),
+        );
+    }
+    if spec.bodies.is_empty() {
+        return err("bodies", "a case needs at least one body".into());
+    }
+    for (name, m) in materials {
+        validate_material(path, source, name, m)?;
+    }
+    for (k, b) in spec.bodies.iter().enumerate() {
+        let key = |f: &str| format!("bodies.{k}.{f}");
+        if !(b.density > 0.0 && b.density.is_finite()) {
+            return Err(CaseError::new(
+                path,
+                key("density"),
+                format!("must be a positive density in kg/m³, got {}", b.density),
+            )
+            .at_line(line_of_key(source, "density")));
+        }
+        positive(
+            path,
+            source,
+            &key("spacing_factor"),
+            b.spacing_factor,
+            "factor",
+        )?;
+        let shape_dim = match b.shape {
+            ShapeSpec::Line { min, max } => {
+                if max <= min {
+                    return err(
+                        &key("shape"),
+                        format!("a line needs max > min, got [{min}, {max}]"),
+                    );
+                }
+                1
+            }
+            ShapeSpec::Rectangle { min, max } => {
+                if max[0] <= min[0] || max[1] <= min[1] {
+                    return err(
+                        &key("shape"),
+                        format!("a rectangle needs max > min in x and y, got {min:?}..{max:?}"),
+                    );
+                }
+                2
+            }
+            ShapeSpec::Disk { radius, .. } | ShapeSpec::Quadrant { radius, .. } => {
+                positive(
+                    path,
+                    source,
+                    &key("shape.radius"),
+                    radius,
+                    "radius in metres",
+                )?;
+                2
+            }
+        };
+        if shape_dim != dim {
+            return err(
+                &key("shape"),
+                format!(
+                    "is a {shape_dim}-D shape in a {dim}-D case: use \"line\" in 1-D, \"rectangle\", \"disk\" or \"quadrant\" in 2-D"
+                ),
+            );
+        }
+        if let Some(v) = &b.velocity {
+            if v.len() != dim {
+                return err(
+                    &key("velocity"),
+                    format!("needs {dim} components, got {}", v.len()),
+                );
+            }
+        }
+        match (b.pressure, &materials[&b.material].eos) {
+            (Some(_), EosSpec::IdealGas { .. }) | (None, _) => {}
+            (Some(_), _) => return err(&key("pressure"), "an initial pressure is only accepted for an ideal gas; give specific_internal_energy".into()),
+        }
+        if b.initial_deviatoric_stress.is_some() && dim != 2 {
+            return err(
+                &key("initial_deviatoric_stress"),
+                "is [S_xx, S_yy, S_xy] of a 2-D case".into(),
+            );
+        }
+    }
+    for (a, ba) in spec.bodies.iter().enumerate() {
+        for (b, bb) in spec.bodies.iter().enumerate().skip(a + 1) {
+            if let Some(overlap) = overlap_box(&ba.shape, &bb.shape) {
+                return err(
+                    &format!("bodies.{b}.shape"),
+                    format!(
+                        "overlaps body {a} (`{}`) in {overlap}; bodies must not share space",
+                        ba.name
+                    ),
+                );
+            }
+        }
+    }
+    for (k, probe) in spec.output.probes.iter().enumerate() {
+        if probe.region.min.len() != dim || probe.region.max.len() != dim {
+            return err(
+                &format!("output.probes.{k}.region"),
+                format!("min and max need {dim} components"),
+            );
+        }
+        let inside = spec.bodies.iter().any(|b| {
+            let (sx, sy) = crate::build::base_spacing(spec);
+            crate::build::lattice(&b.shape, sx * b.spacing_factor, sy * b.spacing_factor)
+                .iter()
+                .any(|p| {
+                    (0..dim).all(|d| p[d] >= probe.region.min[d] && p[d] <= probe.region.max[d])
+                })
+        });
+        if !inside {
+            return err(
+                &format!("output.probes.{k}.region"),
+                format!(
+                    "probe `{}` holds no particle of any body: move its region onto the material",
+                    probe.name
+                ),
+            );
+        }
+    }
+    for (k, bnd) in spec.boundaries.iter().enumerate() {
+        match bnd {
+            BoundarySpec::Held {
+                region,
+                motion,
+                velocity,
+            } => {
+                if region.min.len() != dim || region.max.len() != dim {
+                    return err(
+                        &format!("boundaries.{k}.region"),
+                        format!("min and max need {dim} components"),
+                    );
+                }
+                if let Some(v) = velocity {
+                    if v.len() != dim {
+                        return err(
+                            &format!("boundaries.{k}.velocity"),
+                            format!("needs {dim} components"),
+                        );
+                    }
+                }
+                if *motion == HeldMotion::RigidRotation
+                    && !matches!(spec.loading, Some(LoadingSpec::RigidRotation { .. }))
+                {
+                    return err(
+                        &format!("boundaries.{k}.motion"),
+                        "\"rigid_rotation\" follows a [loading] of kind \"rigid_rotation\"".into(),
+                    );
+                }
+            }
+            BoundarySpec::Mirror { point, normal } => {
+                if point.len() != dim || normal.len() != dim {
+                    return err(
+                        &format!("boundaries.{k}"),
+                        format!("point and normal need {dim} components"),
+                    );
+                }
+                let n: f64 = normal.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if !(n > 0.0) {
+                    return err(
+                        &format!("boundaries.{k}.normal"),
+                        "must be a non-zero vector".into(),
+                    );
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn validate_material(
+    path: &Path,
+    source: &str,
+    name: &str,
+    m: &MaterialSpec,
+) -> Result<(), CaseError> {
+    let key = |f: &str| format!("materials.{name}.{f}");
+    match &m.eos {
+        EosSpec::IdealGas { gamma } => {
+            if !(*gamma > 1.0) {
+                return Err(CaseError::new(
+                    path,
+                    key("eos.gamma"),
+                    format!("must exceed 1, got {gamma}"),
+                )
+                .at_line(line_of_key(source, "gamma")));
+            }
+        }
+        EosSpec::Linear { rho0, bulk_modulus } => {
+            positive(path, source, &key("eos.rho0"), *rho0, "density in kg/m³")?;
+            positive(
+                path,
+                source,
+                &key("eos.bulk_modulus"),
+                *bulk_modulus,
+                "modulus in Pa",
+            )?;
+        }
+        EosSpec::MieGruneisen {
+            rho0,
+            c0,
+            eta_min,
+            eta_max,
+            ..
+        } => {
+            positive(path, source, &key("eos.rho0"), *rho0, "density in kg/m³")?;
+            positive(path, source, &key("eos.c0"), *c0, "sound speed in m/s")?;
+            if !(*eta_min > 0.0 && eta_min < eta_max) {
+                return Err(CaseError::new(path, key("eos.eta_min"), format!("the compression bounds need 0 < eta_min < eta_max, got [{eta_min}, {eta_max}]"))
+                    .at_line(line_of_key(source, "eta_min")));
+            }
+        }
+    }
+    match &m.strength {
+        StrengthSpec::None => {}
+        StrengthSpec::Elastic { shear_modulus } => positive(
+            path,
+            source,
+            &key("strength.shear_modulus"),
+            *shear_modulus,
+            "modulus in Pa",
+        )?,
+        StrengthSpec::ElasticPlastic {
+            shear_modulus,
+            yield_stress,
+        } => {
+            positive(
+                path,
+                source,
+                &key("strength.shear_modulus"),
+                *shear_modulus,
+                "modulus in Pa",
+            )?;
+            positive(
+                path,
+                source,
+                &key("strength.yield_stress"),
+                *yield_stress,
+                "stress in Pa",
+            )?;
+        }
+        StrengthSpec::SteinbergGuinan {
+            g0,
+            y0,
+            y_max,
+            tm0,
+            atomic_weight,
+            ..
+        } => {
+            positive(path, source, &key("strength.g0"), *g0, "modulus in Pa")?;
+            positive(path, source, &key("strength.y0"), *y0, "stress in Pa")?;
+            positive(path, source, &key("strength.tm0"), *tm0, "temperature in K")?;
+            positive(
+                path,
+                source,
+                &key("strength.atomic_weight"),
+                *atomic_weight,
+                "molar mass in kg/mol",
+            )?;
+            if y_max < y0 {
+                return Err(CaseError::new(
+                    path,
+                    key("strength.y_max"),
+                    format!("must be at least y0 = {y0}, got {y_max}"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Bounding boxes of two shapes, and their overlap if it has positive area (a
+/// conservative test: shapes whose boxes only touch are accepted).
+fn overlap_box(a: &ShapeSpec, b: &ShapeSpec) -> Option<String> {
+    let bbox = |s: &ShapeSpec| -> ([f64; 2], [f64; 2]) {
+        match *s {
+            ShapeSpec::Line { min, max } => ([min, 0.0], [max, 0.0]),
+            ShapeSpec::Rectangle { min, max } => (min, max),
+            ShapeSpec::Disk { centre, radius } => (
+                [centre[0] - radius, centre[1] - radius],
+                [centre[0] + radius, centre[1] + radius],
+            ),
+            ShapeSpec::Quadrant { centre, radius } => {
+                (centre, [centre[0] + radius, centre[1] + radius])
+            }
+        }
+    };
+    let (alo, ahi) = bbox(a);
+    let (blo, bhi) = bbox(b);
+    let lo = [alo[0].max(blo[0]), alo[1].max(blo[1])];
+    let hi = [ahi[0].min(bhi[0]), ahi[1].min(bhi[1])];
+    let one_d = matches!(a, ShapeSpec::Line { .. });
+    let overlaps = hi[0] > lo[0] && (one_d || hi[1] > lo[1]);
+    overlaps.then(|| {
+        if one_d {
+            format!("[{}, {}]", lo[0], hi[0])
+        } else {
+            format!("{lo:?}..{hi:?}")
+        }
+    })
+}

@@ -1,0 +1,381 @@
+//! The typed case file. Unknown keys are refused; units are SI throughout.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    pub case: CaseInfo,
+    pub time: TimeSpec,
+    pub resolution: ResolutionSpec,
+    #[serde(default)]
+    pub numerics: NumericsSpec,
+    pub physics: PhysicsSpec,
+    /// Materials defined in the case itself, beside the library's.
+    #[serde(default)]
+    pub materials: BTreeMap<String, MaterialSpec>,
+    pub bodies: Vec<BodySpec>,
+    #[serde(default)]
+    pub boundaries: Vec<BoundarySpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loading: Option<LoadingSpec>,
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// Overrides (dotted key → value) applied for each tier, e.g. `[tiers.quick]`.
+    #[serde(default)]
+    pub tiers: BTreeMap<String, toml::Table>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ladder: Option<LadderSpec>,
+    /// Which analytic or experimental reference the harness compares this case with.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<toml::Table>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CaseInfo {
+    pub name: String,
+    /// 1 (uniaxial strain) or 2 (plane strain).
+    pub dimension: usize,
+    pub description: String,
+    /// What the case verifies, one line for the catalogue.
+    pub verifies: String,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// End time (s).
+    pub end: f64,
+    /// Snapshot times (s); the end time is always included.
+    #[serde(default)]
+    pub snapshots: Vec<f64>,
+    /// Interval between rows of the time histories (s); default end/200.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub history_interval: Option<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ResolutionSpec {
+    /// Particles across `length` along x.
+    pub nx: usize,
+    /// Particles across `height` along y (2-D); default: the x spacing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ny: Option<usize>,
+    /// Length (m) that `nx` particles span.
+    pub length: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelName {
+    CubicSpline,
+    WendlandC4,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct NumericsSpec {
+    #[serde(default = "default_kernel")]
+    pub kernel: KernelName,
+    /// η in h = η (m/ρ)^(1/D).
+    #[serde(default = "default_eta")]
+    pub h_over_spacing: f64,
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// Stop the run when dt falls below this fraction of the first dt.
+    #[serde(default = "default_min_dt")]
+    pub min_dt_fraction: f64,
+}
+
+fn default_kernel() -> KernelName {
+    KernelName::CubicSpline
+}
+fn default_eta() -> f64 {
+    1.3
+}
+fn default_cfl() -> f64 {
+    0.3
+}
+fn default_min_dt() -> f64 {
+    1e-4
+}
+
+impl Default for NumericsSpec {
+    fn default() -> Self {
+        NumericsSpec {
+            kernel: default_kernel(),
+            h_over_spacing: default_eta(),
+            cfl: default_cfl(),
+            min_dt_fraction: default_min_dt(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PackageName {
+    Hydro,
+    DeviatoricStress,
+    Plasticity,
+    ArtificialViscosity,
+    ArtificialStress,
+    Xsph,
+    VelocityGradientCorrection,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DensityName {
+    Continuity,
+    Summation,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PhysicsSpec {
+    pub packages: Vec<PackageName>,
+    #[serde(default = "default_density")]
+    pub density: DensityName,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub artificial_viscosity: Option<ViscositySpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub artificial_stress: Option<ArtificialStressSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub xsph: Option<XsphSpec>,
+}
+
+fn default_density() -> DensityName {
+    DensityName::Continuity
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ViscositySpec {
+    pub alpha: f64,
+    pub beta: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ArtificialStressSpec {
+    pub epsilon: f64,
+    pub exponent: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct XsphSpec {
+    pub epsilon: f64,
+}
+
+/// A material: an equation of state and a strength model.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    #[serde(default)]
+    pub description: String,
+    /// Where the numbers come from.
+    #[serde(default)]
+    pub source: String,
+    pub eos: EosSpec,
+    #[serde(default)]
+    pub strength: StrengthSpec,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EosSpec {
+    IdealGas {
+        gamma: f64,
+    },
+    Linear {
+        rho0: f64,
+        bulk_modulus: f64,
+    },
+    MieGruneisen {
+        rho0: f64,
+        c0: f64,
+        s1: f64,
+        #[serde(default)]
+        s2: f64,
+        #[serde(default)]
+        s3: f64,
+        gamma0: f64,
+        #[serde(default)]
+        b: f64,
+        #[serde(default = "default_eta_min")]
+        eta_min: f64,
+        #[serde(default = "default_eta_max")]
+        eta_max: f64,
+    },
+}
+
+fn default_eta_min() -> f64 {
+    0.5
+}
+fn default_eta_max() -> f64 {
+    1.5
+}
+
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum StrengthSpec {
+    #[default]
+    None,
+    Elastic {
+        shear_modulus: f64,
+    },
+    ElasticPlastic {
+        shear_modulus: f64,
+        yield_stress: f64,
+    },
+    SteinbergGuinan {
+        g0: f64,
+        /// 1/Pa
+        a: f64,
+        /// 1/K
+        b: f64,
+        y0: f64,
+        y_max: f64,
+        beta: f64,
+        n: f64,
+        #[serde(default)]
+        initial_plastic_strain: f64,
+        tm0: f64,
+        melt_a: f64,
+        /// kg/mol, for c_v = 3R/A_w.
+        atomic_weight: f64,
+    },
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ShapeSpec {
+    Line {
+        min: f64,
+        max: f64,
+    },
+    Rectangle {
+        min: [f64; 2],
+        max: [f64; 2],
+    },
+    Disk {
+        centre: [f64; 2],
+        radius: f64,
+    },
+    /// The x ≥ 0, y ≥ 0 quarter of a disk around `centre`.
+    Quadrant {
+        centre: [f64; 2],
+        radius: f64,
+    },
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    pub name: String,
+    pub material: String,
+    pub shape: ShapeSpec,
+    pub density: f64,
+    /// Specific internal energy (J/kg); or give `pressure` for an ideal gas.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specific_internal_energy: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<f64>,
+    /// Uniform initial velocity (m/s), added to the case's loading field.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Vec<f64>>,
+    /// Lattice spacing in units of the resolution's (8 gives equal-mass particles
+    /// across a density jump of 8 in 1-D).
+    #[serde(default = "one")]
+    pub spacing_factor: f64,
+    /// Initial in-plane deviatoric stress [S_xx, S_yy, S_xy] (Pa), 2-D only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_deviatoric_stress: Option<[f64; 3]>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum HeldMotion {
+    /// Constant velocity: `velocity`, or each particle's initial velocity.
+    #[default]
+    Constant,
+    /// The loading's rigid rotation.
+    RigidRotation,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum BoundarySpec {
+    /// Particles inside `region` have a prescribed velocity.
+    Held {
+        region: RegionSpec,
+        #[serde(default)]
+        motion: HeldMotion,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        velocity: Option<Vec<f64>>,
+    },
+    /// A reflecting plane through `point` with `normal` pointing into the material.
+    Mirror { point: Vec<f64>, normal: Vec<f64> },
+}
+
+/// A velocity field laid over every body at t = 0.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LoadingSpec {
+    /// v = (v0 x / half_length, 0): a rod stretched from its centre at x = 0.
+    AxialStretch { v0: f64, half_length: f64 },
+    /// v_r = v0 r / radius about the origin.
+    RadialExpansion { v0: f64, radius: f64 },
+    /// The first cantilever mode of Gray, Monaghan & Swift (2001): v_y = amplitude ·
+    /// [M(cos kx' - cosh kx') - N(sin kx' - sinh kx')]/Q, x' = x - clamp_x, kL = 1.875.
+    CantileverMode {
+        amplitude: f64,
+        length: f64,
+        clamp_x: f64,
+    },
+    /// Rigid rotation at `omega` (rad/s) about `centre`.
+    RigidRotation { omega: f64, centre: [f64; 2] },
+}
+
+/// The resolutions a convergence ladder runs, as values of `keys`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LadderSpec {
+    pub keys: Vec<String>,
+    pub quick: Vec<Vec<toml::Value>>,
+    pub full: Vec<Vec<toml::Value>>,
+}
+
+/// What a run records beside the snapshots and the energy history.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    #[serde(default)]
+    pub probes: Vec<ProbeSpec>,
+}
+
+/// A probe: the mass-weighted mean velocity of the particles that start inside
+/// `region`, recorded in the time history as `<name>_vx`, `<name>_vy`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    pub name: String,
+    pub region: RegionSpec,
+}

@@ -1,0 +1,366 @@
+//! Runs one case: scene → solver → recorded outputs (snapshots, histories,
+//! summary.json), with a progress bar.
+
+use crate::io::{CsvTable, WriteError, prepare_dir, write_atomic};
+use indicatif::{ProgressBar, ProgressStyle};
+use shatter_cases::LoadedCase;
+use shatter_cases::spec::PackageName;
+use shatter_solver::{Simulation, SolverError};
+use shatter_validation::{RunSummary, SnapshotRef};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What went wrong outside the physics.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    #[error("{case}: {source}")]
+    Solver { case: String, source: SolverError },
+}
+
+/// A finished (or stopped) run.
+#[derive(Debug)]
+pub struct RunOutcome {
+    pub dir: PathBuf,
+    pub summary: RunSummary,
+    /// Set when the stability monitor stopped the run; the record is still written.
+    pub failure: Option<SolverError>,
+}
+
+/// Options of one run.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    pub progress: bool,
+}
+
+/// Runs `case` and records it in `out_dir`.
+pub fn run_case(
+    case: &LoadedCase,
+    out_dir: &Path,
+    options: &RunOptions,
+) -> Result<RunOutcome, RunError> {
+    match case.spec.case.dimension {
+        1 => run_dim::<1>(case, out_dir, options),
+        2 => run_dim::<2>(case, out_dir, options),
+        d => unreachable!("validated dimension {d}"),
+    }
+}
+
+/// Commit of the working tree, if this runs inside a git checkout.
+pub fn git_commit() -> Option<String> {
+    let out = std::process::Command::new("git")
+        .args(["rev-parse", "--short=12", "HEAD"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+struct Probe {
+    name: String,
+    members: Vec<usize>,
+}
+
+fn run_dim<const D: usize>(
+    case: &LoadedCase,
+    out_dir: &Path,
+    options: &RunOptions,
+) -> Result<RunOutcome, RunError> {
+    let spec = &case.spec;
+    prepare_dir(out_dir)?;
+    let resolved = toml::to_string(spec).unwrap_or_default();
+    write_atomic(&out_dir.join("case.toml"), resolved.as_bytes())?;
+
+    let scene = shatter_cases::build_scene::<D>(case);
+    let probes: Vec<Probe> = spec
+        .output
+        .probes
+        .iter()
+        .map(|p| Probe {
+            name: p.name.clone(),
+            members: (0..scene.particles.len())
+                .filter(|&i| {
+                    (0..D).all(|k| {
+                        let x = scene.particles.position[i][k];
+                        x >= p.region.min[k] && x <= p.region.max[k]
+                    })
+                })
+                .collect(),
+        })
+        .collect();
+    let has = |p: PackageName| spec.physics.packages.contains(&p);
+    let strength = has(PackageName::DeviatoricStress);
+    let started = Instant::now();
+    let mut sim = Simulation::new(scene).map_err(|source| RunError::Solver {
+        case: spec.case.name.clone(),
+        source,
+    })?;
+
+    let t_end = spec.time.end;
+    let mut snapshot_times: Vec<f64> = spec.time.snapshots.clone();
+    snapshot_times.push(t_end);
+    snapshot_times.sort_by(f64::total_cmp);
+    snapshot_times.dedup();
+    let history_dt = spec.time.history_interval.unwrap_or(t_end / 200.0);
+
+    let mut history_columns: Vec<String> = [
+        "time",
+        "kinetic",
+        "internal",
+        "boundary_work",
+        "total",
+        "energy_error",
+        "dt",
+        "min_pair_distance",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for p in &probes {
+        for c in ["vx", "vy", "vz"].iter().take(D) {
+            history_columns.push(format!("{}_{c}", p.name));
+        }
+    }
+    let cols: Vec<&str> = history_columns.iter().map(String::as_str).collect();
+    let mut history = CsvTable::new(&cols);
+    let e0 = sim.energy().total();
+    let mut max_kinetic: f64 = 0.0;
+    let mut snapshots = Vec::new();
+    let mut next_snapshot = 0;
+    let mut next_history = 0.0;
+
+    let bar = if options.progress {
+        let b = ProgressBar::new(1000);
+        b.set_style(
+            ProgressStyle::with_template("{prefix:>18} [{bar:30}] {percent:>3}% t={msg} eta {eta}")
+                .unwrap()
+                .progress_chars("=> "),
+        );
+        b.set_prefix(spec.case.name.clone());
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+
+    let record_history = |sim: &Simulation<D>, history: &mut CsvTable, max_kinetic: &mut f64| {
+        let e = sim.energy();
+        *max_kinetic = max_kinetic.max(e.kinetic);
+        let scale = energy_scale(e0, e.boundary_work, *max_kinetic);
+        let err = (e.total() - e0 - e.boundary_work) / scale;
+        let mut row = vec![
+            sim.time,
+            e.kinetic,
+            e.internal,
+            e.boundary_work,
+            e.total(),
+            err,
+            sim.last_vote.dt,
+            sim.min_pair_distance(),
+        ];
+        for p in &probes {
+            let mut mass = 0.0;
+            let mut mv = [0.0; 3];
+            for &i in &p.members {
+                mass += sim.state.mass[i];
+                for k in 0..D {
+                    mv[k] += sim.state.mass[i] * sim.state.velocity[i][k];
+                }
+            }
+            row.extend(mv.iter().take(D).map(|m| m / mass));
+        }
+        history.row(&row);
+    };
+
+    let mut failure = None;
+    let eps = 1e-12 * t_end;
+    loop {
+        while next_snapshot < snapshot_times.len()
+            && snapshot_times[next_snapshot] <= sim.time + eps
+        {
+            let file = format!("snapshot_{next_snapshot:03}.csv");
+            write_snapshot(&sim, strength, &out_dir.join(&file))?;
+            snapshots.push(SnapshotRef {
+                time: sim.time,
+                file,
+            });
+            next_snapshot += 1;
+        }
+        if next_history <= sim.time + eps {
+            record_history(&sim, &mut history, &mut max_kinetic);
+            next_history += history_dt;
+        }
+        if sim.time >= t_end - eps {
+            break;
+        }
+        let target = [
+            snapshot_times.get(next_snapshot).cloned().unwrap_or(t_end),
+            next_history,
+            t_end,
+        ]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+        match sim.step(target - sim.time) {
+            Ok(_) => {}
+            Err(e) => {
+                failure = Some(e);
+                break;
+            }
+        }
+        if (sim.time - target).abs() <= eps {
+            sim.time = target;
+        }
+        bar.set_position((1000.0 * sim.time / t_end) as u64);
+        bar.set_message(format!("{:.3e} s", sim.time));
+    }
+    bar.finish_and_clear();
+    if failure.is_some() {
+        record_history(&sim, &mut history, &mut max_kinetic);
+    }
+    history.write(&out_dir.join("history.csv"))?;
+
+    let wall = started.elapsed().as_secs_f64();
+    let threads = rayon::current_num_threads();
+    let n = sim.state.len();
+    let pss = n as f64 * sim.step as f64 / wall.max(1e-9);
+    let e = sim.energy();
+    let scale = energy_scale(e0, e.boundary_work, max_kinetic);
+    let mut extra = serde_json::Map::new();
+    let mut put = |k: &str, v: serde_json::Value| {
+        extra.insert(k.to_string(), v);
+    };
+    put(
+        "outcome",
+        (if failure.is_some() {
+            "failed"
+        } else {
+            "completed"
+        })
+        .into(),
+    );
+    put("error", failure.as_ref().map(|f| f.to_string()).into());
+    put("time_reached", sim.time.into());
+    put("end_time", t_end.into());
+    put(
+        "particle_steps_per_second_per_core",
+        (pss / threads as f64).into(),
+    );
+    put("mean_neighbours", sim.mean_neighbours().into());
+    put("initial_dt", sim.initial_dt.into());
+    put("spacing", shatter_cases::build::base_spacing(spec).0.into());
+    put("history", "history.csv".into());
+    put(
+        "energy",
+        serde_json::json!({
+            "initial_total": e0,
+            "final_total": e.total(),
+            "kinetic": e.kinetic,
+            "internal": e.internal,
+            "boundary_work": e.boundary_work,
+            "scale": scale,
+            "relative_error": (e.total() - e0 - e.boundary_work) / scale,
+        }),
+    );
+    put(
+        "packages",
+        serde_json::to_value(&spec.physics.packages).unwrap_or_default(),
+    );
+    put("case_spec", serde_json::to_value(spec).unwrap_or_default());
+    put(
+        "materials",
+        serde_json::to_value(&case.materials).unwrap_or_default(),
+    );
+    put("case_file", case.path.display().to_string().into());
+    let summary = RunSummary {
+        case: spec.case.name.clone(),
+        dimension: D as u32,
+        n_particles: n as u64,
+        steps: sim.step,
+        wall_seconds: wall,
+        particle_steps_per_second: pss,
+        threads: threads as u32,
+        git_commit: git_commit(),
+        snapshots,
+        checks: Vec::new(),
+        extra,
+    };
+    write_summary(out_dir, &summary)?;
+    Ok(RunOutcome {
+        dir: out_dir.to_path_buf(),
+        summary,
+        failure,
+    })
+}
+
+/// The energy against which conservation is measured: the initial total, the
+/// boundary work, or (for a body started at rest and energy zero) the largest
+/// kinetic energy seen.
+fn energy_scale(e0: f64, boundary_work: f64, max_kinetic: f64) -> f64 {
+    let s = e0.abs().max(boundary_work.abs());
+    if s > 0.0 {
+        s
+    } else {
+        max_kinetic.max(f64::MIN_POSITIVE)
+    }
+}
+
+pub fn write_summary(dir: &Path, summary: &RunSummary) -> Result<(), WriteError> {
+    let text = serde_json::to_string_pretty(summary).expect("summary serialises");
+    write_atomic(&dir.join("summary.json"), text.as_bytes())
+}
+
+fn write_snapshot<const D: usize>(
+    sim: &Simulation<D>,
+    strength: bool,
+    path: &Path,
+) -> Result<(), WriteError> {
+    let axes = ["x", "y", "z"];
+    let vel = ["vx", "vy", "vz"];
+    let mut cols: Vec<&str> = axes[..D].to_vec();
+    cols.extend_from_slice(&vel[..D]);
+    cols.extend_from_slice(&["rho", "p", "e", "h", "mass", "material", "id"]);
+    if strength {
+        cols.extend_from_slice(&["damage", "plastic_strain"]);
+        cols.extend_from_slice(match D {
+            1 => &["sxx"][..],
+            _ => &["sxx", "syy", "sxy"][..],
+        });
+    }
+    let mut t = CsvTable::new(&cols);
+    let s = &sim.state;
+    let mut order: Vec<usize> = (0..s.len()).collect();
+    order.sort_by_key(|&i| s.id[i]);
+    let mut row = Vec::with_capacity(cols.len());
+    for i in order {
+        row.clear();
+        row.extend(s.position[i].iter());
+        row.extend(s.velocity[i].iter());
+        let mat = &sim.scene.materials[s.material[i] as usize];
+        let p = mat
+            .eos
+            .pressure(s.density[i], s.specific_internal_energy[i]);
+        row.extend_from_slice(&[
+            s.density[i],
+            p,
+            s.specific_internal_energy[i],
+            s.smoothing_length[i],
+            s.mass[i],
+            s.material[i] as f64,
+            s.id[i] as f64,
+        ]);
+        if strength {
+            row.push(s.damage[i]);
+            row.push(s.plastic_strain[i]);
+            let sd = &s.deviatoric_stress[i];
+            row.push(sd[(0, 0)]);
+            if D >= 2 {
+                row.push(sd[(1, 1)]);
+                row.push(sd[(0, 1)]);
+            }
+        }
+        t.row(&row);
+    }
+    t.write(path)
+}

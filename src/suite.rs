@@ -1,0 +1,118 @@
+//! The case catalogue and the quick suite: every verification case at its quick tier.
+
+use crate::analysis::check_run;
+use crate::runner::{RunOptions, run_case};
+use shatter_cases::{CaseError, LoadedCase, default_case_dir, load_case};
+use shatter_validation::Check;
+use std::path::{Path, PathBuf};
+
+/// Case files shipped in cases/, in name order.
+pub fn catalogue() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(default_case_dir())
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    files.retain(|p| {
+        p.extension().is_some_and(|e| e == "toml")
+            && p.file_name()
+                .is_some_and(|n| n != "materials.toml" && n != "Cargo.toml")
+    });
+    files.sort();
+    files
+}
+
+/// A case name (`sod`) or a path to a case file.
+pub fn resolve_case_path(name_or_path: &str) -> PathBuf {
+    let p = Path::new(name_or_path);
+    if p.exists() || name_or_path.ends_with(".toml") {
+        return p.to_path_buf();
+    }
+    default_case_dir().join(format!("{name_or_path}.toml"))
+}
+
+/// One case's outcome in a suite.
+#[derive(Debug)]
+pub struct SuiteEntry {
+    pub case: String,
+    pub dir: PathBuf,
+    pub checks: Vec<Check>,
+    pub error: Option<String>,
+    pub wall_seconds: f64,
+    pub n_particles: u64,
+    pub particle_steps_per_second: f64,
+}
+
+/// Loads every catalogued case at `tier` (refusing the suite if any case is bad).
+pub fn load_catalogue(tier: &str) -> Result<Vec<LoadedCase>, CaseError> {
+    catalogue()
+        .iter()
+        .map(|p| load_case(p, Some(tier), &[]))
+        .collect()
+}
+
+/// Runs and checks `cases`, each into `out/<case name>`.
+pub fn run_suite(cases: &[LoadedCase], out: &Path, progress: bool) -> Vec<SuiteEntry> {
+    cases
+        .iter()
+        .map(|case| {
+            let dir = out.join(&case.spec.case.name);
+            let mut entry = SuiteEntry {
+                case: case.spec.case.name.clone(),
+                dir: dir.clone(),
+                checks: Vec::new(),
+                error: None,
+                wall_seconds: 0.0,
+                n_particles: 0,
+                particle_steps_per_second: 0.0,
+            };
+            match run_case(case, &dir, &RunOptions { progress }) {
+                Ok(outcome) => {
+                    entry.wall_seconds = outcome.summary.wall_seconds;
+                    entry.n_particles = outcome.summary.n_particles;
+                    entry.particle_steps_per_second = outcome.summary.particle_steps_per_second;
+                    if let Some(f) = outcome.failure {
+                        entry.error = Some(f.to_string());
+                    }
+                    match check_run(&dir) {
+                        Ok(c) => entry.checks = c,
+                        Err(e) => entry.error = Some(e.to_string()),
+                    }
+                }
+                Err(e) => entry.error = Some(e.to_string()),
+            }
+            entry
+        })
+        .collect()
+}
+
+/// The table of checks, one line each, and the pass/fail count.
+pub fn format_table(entries: &[SuiteEntry]) -> (String, usize, usize) {
+    let mut out = String::new();
+    let (mut passed, mut failed) = (0, 0);
+    out.push_str(&format!(
+        "{:<20} {:<44} {:>12} {:>12} {:>10}  {}\n",
+        "case", "check", "value", "reference", "tolerance", "result"
+    ));
+    for e in entries {
+        if let Some(err) = &e.error {
+            out.push_str(&format!("{:<20} {:<44} {}\n", e.case, "run", err));
+            failed += 1;
+        }
+        for c in &e.checks {
+            out.push_str(&format!(
+                "{:<20} {:<44} {:>12.5e} {:>12.5e} {:>10.3e}  {}\n",
+                e.case,
+                c.name,
+                c.value,
+                c.reference,
+                c.tolerance,
+                if c.passed { "pass" } else { "FAIL" }
+            ));
+            if c.passed {
+                passed += 1;
+            } else {
+                failed += 1;
+            }
+        }
+    }
+    (out, passed, failed)
+}
