@@ -1,1 +1,7 @@
+//! shatter's acceptance gates: one integration-test binary (less linking on 2 cores).
+//! Every test asserts physics against a reference with a stated tolerance, an
+//! invariant, or the exact handling of bad input.
 
+mod bad_input;
+mod common;
+mod verification;

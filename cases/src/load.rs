@@ -39,21 +39,37 @@ pub fn load_case(
     tier: Option<&str>,
     overrides: &[String],
 ) -> Result<LoadedCase, CaseError> {
-    let source = std::fs::read_to_string(path)
-        .map_err(|e| CaseError::new(path, "", format!("cannot read the case file: {e}")))?;
+    let source = std::fs::read_to_string(path).map_err(|e| {
+        let message = if e.kind() == std::io::ErrorKind::NotFound {
+            "no such case file; give the path of a case file or a case name from `shatter list`"
+                .to_string()
+        } else {
+            format!("cannot read the case file: {e}")
+        };
+        CaseError::new(path, "", message)
+    })?;
     let spec: CaseSpec =
         toml::from_str(&source).map_err(|e| CaseError::from_toml(path, &source, &e))?;
-    let mut pairs: Vec<(String, toml::Value)> = Vec::new();
+    let mut pairs: Vec<Override> = Vec::new();
     if let Some(tier) = tier {
         match spec.tiers.get(tier) {
-            Some(table) => pairs.extend(table.iter().map(|(k, v)| (k.clone(), v.clone()))),
+            Some(table) => pairs.extend(table.iter().map(|(k, v)| Override {
+                key: k.clone(),
+                value: v.clone(),
+                origin: format!("[tiers.{tier}]"),
+            })),
             None if tier == "full" || tier == "quick" => {}
             None => {
-                let known: Vec<&str> = spec.tiers.keys().map(String::as_str).collect();
+                let mut known: Vec<String> = spec.tiers.keys().map(|k| format!("`{k}`")).collect();
+                for t in ["`quick`", "`full`"] {
+                    if !known.iter().any(|k| k == t) {
+                        known.push(t.to_string());
+                    }
+                }
                 return Err(CaseError::new(
                     path,
                     "tiers",
-                    format!("no tier `{tier}`; this case has {known:?}"),
+                    format!("no tier `{tier}`; allowed: {}", known.join(", ")),
                 ));
             }
         }
@@ -62,11 +78,26 @@ pub fn load_case(
         let (k, v) = o.split_once('=').ok_or_else(|| {
             CaseError::new(
                 path,
-                o.as_str(),
-                "an override is written key=value, e.g. --set resolution.nx=200",
+                o.trim(),
+                format!(
+                    "--set {o} has no value: an override is written KEY=VALUE, e.g. --set resolution.nx=200"
+                ),
             )
         })?;
-        pairs.push((k.trim().to_string(), parse_value(v.trim())));
+        if k.trim().is_empty() {
+            return Err(CaseError::new(
+                path,
+                "",
+                format!(
+                    "--set {o} has no key: an override is written KEY=VALUE, e.g. --set resolution.nx=200"
+                ),
+            ));
+        }
+        pairs.push(Override {
+            key: k.trim().to_string(),
+            value: parse_value(v.trim()),
+            origin: format!("--set {o}"),
+        });
     }
     let spec = if pairs.is_empty() {
         spec
@@ -74,8 +105,23 @@ pub fn load_case(
         apply_overrides(path, &spec, &pairs)?
     };
     let library = read_library(&default_library_path())?;
-    let materials = resolve_materials(path, &source, &spec, &library)?;
-    validate(path, &source, &spec, &materials)?;
+    let checked = resolve_materials(path, &source, &spec, &library).and_then(|materials| {
+        validate(path, &source, &spec, &materials)?;
+        Ok(materials)
+    });
+    // A refused value an override gave is the override's fault, not the file's line.
+    let materials = checked.map_err(|mut e| {
+        let by = pairs.iter().rev().find(|o| {
+            e.key == o.key
+                || e.key.starts_with(&format!("{}.", o.key))
+                || o.key.starts_with(&format!("{}.", e.key))
+        });
+        if let Some(o) = by {
+            e.line = None;
+            e.message = format!("{} (set by {})", e.message, o.origin);
+        }
+        e
+    })?;
     Ok(LoadedCase {
         path: path.to_path_buf(),
         source,
@@ -95,21 +141,35 @@ pub fn parse_value(text: &str) -> toml::Value {
     }
 }
 
+/// One `key = value` applied over the case file, and where it came from (a `--set`
+/// or a tier) for the messages.
+struct Override {
+    key: String,
+    value: toml::Value,
+    origin: String,
+}
+
 fn apply_overrides(
     path: &Path,
     spec: &CaseSpec,
-    pairs: &[(String, toml::Value)],
+    pairs: &[Override],
 ) -> Result<CaseSpec, CaseError> {
     let mut root = toml::Value::try_from(spec)
         .map_err(|e| CaseError::new(path, "", format!("internal: {e}")))?;
-    for (key, value) in pairs {
-        set_path(path, &mut root, key, value.clone())?;
+    let mut result = spec.clone();
+    // One at a time, so that a refusal names the override that caused it.
+    for o in pairs {
+        set_path(path, &mut root, &o.key, o.value.clone()).map_err(|mut e| {
+            e.message = format!("{} (set by {})", e.message, o.origin);
+            e
+        })?;
+        result = root.clone().try_into::<CaseSpec>().map_err(|e| {
+            let mut e = CaseError::from_value(path, &o.key, &e);
+            e.message = format!("{} (set by {})", e.message, o.origin);
+            e
+        })?;
     }
-    root.try_into::<CaseSpec>().map_err(|e| {
-        let msg = e.message().trim().replace('\n', " ");
-        let keys: Vec<&str> = pairs.iter().map(|(k, _)| k.as_str()).collect();
-        CaseError::new(path, keys.join(", "), format!("after the overrides: {msg}"))
-    })
+    Ok(result)
 }
 
 fn set_path(
@@ -143,22 +203,20 @@ fn set_path(
                     t.insert(part.to_string(), value);
                     return Ok(());
                 }
-                if !t.contains_key(*part) {
-                    let known: Vec<&str> = t.keys().map(String::as_str).collect();
-                    return Err(CaseError::new(
-                        path,
-                        here,
-                        format!("no such key; here the case has {known:?}"),
-                    ));
-                }
-                t.get_mut(*part).unwrap()
+                // A table the case leaves out (an optional one, or a misspelt one):
+                // start it empty and let the schema check judge the result.
+                t.entry(part.to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
             }
             toml::Value::Array(a) => {
                 let idx: usize = part.parse().map_err(|_| {
                     CaseError::new(
                         path,
                         here.clone(),
-                        format!("is a list: index it by number 0..{}", a.len()),
+                        format!(
+                            "is a list: index its entries by number, 0 to {}",
+                            a.len().saturating_sub(1)
+                        ),
                     )
                 })?;
                 let len = a.len();
@@ -166,7 +224,11 @@ fn set_path(
                     return Err(CaseError::new(
                         path,
                         here,
-                        format!("index out of range: the list has {len} entries"),
+                        match len {
+                            0 => format!("no entry {idx}: the list is empty"),
+                            1 => format!("no entry {idx}: the list has one entry, 0"),
+                            n => format!("no entry {idx}: the list has entries 0 to {}", n - 1),
+                        },
                     ));
                 }
                 if last {
@@ -206,16 +268,20 @@ fn resolve_materials(
                     .map(String::as_str)
                     .collect();
                 known.sort();
+                known.dedup();
+                let known: Vec<String> = known.iter().map(|k| format!("`{k}`")).collect();
+                let key = format!("bodies.{k}.material");
                 CaseError::new(
                     path,
-                    format!("bodies.{k}.material"),
+                    key.as_str(),
                     format!(
-                        "unknown material `{}`; known: {}",
+                        "unknown material `{}`; known: {}, or define it under [materials.{}] in the case",
                         body.material,
-                        known.join(", ")
+                        known.join(", "),
+                        body.material
                     ),
                 )
-                .at_line(line_of_key(source, "material"))
+                .at_line(line_of_key(source, &key))
             })?;
         used.insert(body.material.clone(), m.clone());
     }
@@ -266,10 +332,16 @@ pub fn validate(
         positive(path, source, "time.history_interval", dt, "time in seconds")?;
     }
     if spec.resolution.nx == 0 {
-        return err("resolution.nx", "must be at least 1 particle".into());
+        return err(
+            "resolution.nx",
+            "must be a whole number of particles ≥ 1, got 0".into(),
+        );
     }
     if spec.resolution.ny == Some(0) {
-        return err("resolution.ny", "must be at least 1 particle".into());
+        return err(
+            "resolution.ny",
+            "must be a whole number of particles ≥ 1, got 0".into(),
+        );
     }
     positive(
         path,
@@ -325,7 +397,7 @@ pub fn validate(
                 key("density"),
                 format!("must be a positive density in kg/m³, got {}", b.density),
             )
-            .at_line(line_of_key(source, "density")));
+            .at_line(line_of_key(source, &key("density"))));
         }
         positive(
             path,
@@ -423,8 +495,9 @@ pub fn validate(
             return err(
                 &format!("output.probes.{k}.region"),
                 format!(
-                    "probe `{}` holds no particle of any body: move its region onto the material",
-                    probe.name
+                    "probe `{}` holds no particle of any body: move its region onto the material, which lies within {}",
+                    probe.name,
+                    extent(spec)
                 ),
             );
         }
@@ -494,7 +567,7 @@ fn validate_material(
                     key("eos.gamma"),
                     format!("must exceed 1, got {gamma}"),
                 )
-                .at_line(line_of_key(source, "gamma")));
+                .at_line(line_of_key(source, &key("eos.gamma"))));
             }
         }
         EosSpec::Linear { rho0, bulk_modulus } => {
@@ -518,7 +591,7 @@ fn validate_material(
             positive(path, source, &key("eos.c0"), *c0, "sound speed in m/s")?;
             if !(*eta_min > 0.0 && eta_min < eta_max) {
                 return Err(CaseError::new(path, key("eos.eta_min"), format!("the compression bounds need 0 < eta_min < eta_max, got [{eta_min}, {eta_max}]"))
-                    .at_line(line_of_key(source, "eta_min")));
+                    .at_line(line_of_key(source, &key("eos.eta_min"))));
             }
         }
     }
@@ -573,29 +646,50 @@ fn validate_material(
                     path,
                     key("strength.y_max"),
                     format!("must be at least y0 = {y0}, got {y_max}"),
-                ));
+                )
+                .at_line(line_of_key(source, &key("strength.y_max"))));
             }
         }
     }
     Ok(())
 }
 
+/// The bounding box of a shape (y is 0 for a line).
+fn bbox(s: &ShapeSpec) -> ([f64; 2], [f64; 2]) {
+    match *s {
+        ShapeSpec::Line { min, max } => ([min, 0.0], [max, 0.0]),
+        ShapeSpec::Rectangle { min, max } => (min, max),
+        ShapeSpec::Disk { centre, radius } => (
+            [centre[0] - radius, centre[1] - radius],
+            [centre[0] + radius, centre[1] + radius],
+        ),
+        ShapeSpec::Quadrant { centre, radius } => {
+            (centre, [centre[0] + radius, centre[1] + radius])
+        }
+    }
+}
+
+/// The box around every body, for messages: `[0, 1]` in 1-D, `[x0, y0]..[x1, y1]` in 2-D.
+fn extent(spec: &CaseSpec) -> String {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for b in &spec.bodies {
+        let (l, h) = bbox(&b.shape);
+        for d in 0..2 {
+            lo[d] = lo[d].min(l[d]);
+            hi[d] = hi[d].max(h[d]);
+        }
+    }
+    if spec.case.dimension == 1 {
+        format!("[{}, {}]", lo[0], hi[0])
+    } else {
+        format!("{lo:?}..{hi:?}")
+    }
+}
+
 /// Bounding boxes of two shapes, and their overlap if it has positive area (a
 /// conservative test: shapes whose boxes only touch are accepted).
 fn overlap_box(a: &ShapeSpec, b: &ShapeSpec) -> Option<String> {
-    let bbox = |s: &ShapeSpec| -> ([f64; 2], [f64; 2]) {
-        match *s {
-            ShapeSpec::Line { min, max } => ([min, 0.0], [max, 0.0]),
-            ShapeSpec::Rectangle { min, max } => (min, max),
-            ShapeSpec::Disk { centre, radius } => (
-                [centre[0] - radius, centre[1] - radius],
-                [centre[0] + radius, centre[1] + radius],
-            ),
-            ShapeSpec::Quadrant { centre, radius } => {
-                (centre, [centre[0] + radius, centre[1] + radius])
-            }
-        }
-    };
     let (alo, ahi) = bbox(a);
     let (blo, bhi) = bbox(b);
     let lo = [alo[0].max(blo[0]), alo[1].max(blo[1])];

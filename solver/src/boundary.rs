@@ -99,6 +99,7 @@ pub fn mirror_into_view<const D: usize>(
         view.sound_speed[dst] = view.sound_speed[src];
         view.stress_over_rho2[dst] = p * view.stress_over_rho2[src] * p;
         view.artificial_stress[dst] = p * view.artificial_stress[src] * p;
+        view.grad_h[dst] = view.grad_h[src];
     }
 }
 

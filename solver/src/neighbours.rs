@@ -1,7 +1,7 @@
 //! Cell-linked-list neighbour search.
 //!
-//! Each particle gets a sorted list of the partners within the pair's support
-//! `extent · (h_i + h_j)/2` (compressed rows: `start[i]..start[i+1]` in `list`).
+//! Each particle gets a sorted list of the partners within the larger of the two
+//! supports, `extent · max(h_i, h_j)` (grad-h SPH uses each particle's own h) (compressed rows: `start[i]..start[i+1]` in `list`).
 //! The lists depend only on positions and smoothing lengths, never on the thread
 //! count, so every per-particle sum over them is bit-reproducible.
 
@@ -159,7 +159,7 @@ pub fn find_neighbours<const D: usize>(
                 if j_us == i {
                     return;
                 }
-                let support = extent * 0.5 * (hi + smoothing_lengths[j_us]);
+                let support = extent * hi.max(smoothing_lengths[j_us]);
                 if (positions[j_us] - xi).norm_squared() < support * support {
                     mine.push(j);
                 }
@@ -187,7 +187,7 @@ mod tests {
 
     fn brute_force<const D: usize>(x: &[Vector<D>], h: &[f64], extent: f64, i: usize) -> Vec<u32> {
         (0..x.len())
-            .filter(|&j| j != i && (x[j] - x[i]).norm() < extent * 0.5 * (h[i] + h[j]))
+            .filter(|&j| j != i && (x[j] - x[i]).norm() < extent * h[i].max(h[j]))
             .map(|j| j as u32)
             .collect()
     }

@@ -352,9 +352,12 @@ impl<const D: usize> Simulation<D> {
         self.neighbours =
             find_neighbours(&self.view.position, &self.view.smoothing_length, n, extent);
         if self.physics.density == DensityUpdate::Summation {
-            let rho =
+            let summed =
                 physics::summation_density(self.physics.kernel, &self.view, &self.neighbours, n);
-            s.density.copy_from_slice(&rho);
+            for (i, (rho, omega)) in summed.into_iter().enumerate() {
+                s.density[i] = rho;
+                self.view.grad_h[i] = omega;
+            }
         }
         self.response = physics::material_response(s, &s.density, &self.scene.materials);
         physics::fill_owner_view(&self.physics, s, &s.density, &self.response, &mut self.view);
@@ -377,7 +380,7 @@ impl<const D: usize> Simulation<D> {
     fn time_step_votes(&self, s: &ParticleState<D>) -> TimeStepVote {
         let mut vote = hydro::courant_vote(&self.physics, s, &self.response);
         if let Some(av) = &self.physics.viscosity {
-            for i in 0..s.len() {
+            for i in (0..s.len()).filter(|&i| self.derivatives[i].max_mu > 0.0) {
                 let dt = viscosity::viscous_dt(
                     av,
                     self.physics.cfl,

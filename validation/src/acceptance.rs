@@ -308,6 +308,9 @@ fn plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError
 fn spinning(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
     let omega = num(validation, "omega").ok_or_else(|| rec.missing("validation.omega"))?;
     let n = rec.summary.snapshots.len();
+    if n < 2 {
+        return Err(rec.missing("snapshots at the start and the end of the rotation"));
+    }
     let (t1, end) = rec.snapshot(0)?;
     let (t0, start) = rec.snapshot(n.saturating_sub(1))?;
     let angle = omega * (t1 - t0);

@@ -83,6 +83,8 @@ pub struct PairView<const D: usize> {
     pub stress_over_rho2: Vec<Tensor<D>>,
     /// Artificial stress R/ρ² (zero where the package is off).
     pub artificial_stress: Vec<Tensor<D>>,
+    /// Grad-h factor Ω (1 with the continuity equation).
+    pub grad_h: Vec<f64>,
 }
 
 impl<const D: usize> PairView<D> {
@@ -95,6 +97,7 @@ impl<const D: usize> PairView<D> {
         self.sound_speed.resize(n, 0.0);
         self.stress_over_rho2.resize(n, Tensor::<D>::zeros());
         self.artificial_stress.resize(n, Tensor::<D>::zeros());
+        self.grad_h.resize(n, 1.0);
     }
 }
 
@@ -180,6 +183,7 @@ pub fn fill_owner_view<const D: usize>(
     view: &mut PairView<D>,
 ) {
     let n = state.len();
+    let grad_h = &view.grad_h[..n].to_vec();
     view.position[..n].copy_from_slice(&state.position);
     view.velocity[..n].copy_from_slice(&state.velocity);
     view.mass[..n].copy_from_slice(&state.mass);
@@ -196,7 +200,8 @@ pub fn fill_owner_view<const D: usize>(
         .for_each(|(i, (s, r))| {
             let sigma = hydro::total_stress(physics, state, i, response[i].pressure);
             let rho2 = density[i] * density[i];
-            *s = sigma / rho2;
+            // With summed density the stress term carries 1/Ω (grad-h SPH).
+            *s = sigma / (rho2 * grad_h[i]);
             *r = match physics.artificial_stress {
                 Some(a) => artificial_stress::repulsive_term(&a, &sigma) / rho2,
                 None => Tensor::<D>::zeros(),
@@ -215,6 +220,7 @@ pub fn pair_loop<const D: usize>(
     let w_ref = physics
         .artificial_stress
         .map(|_| kernel.value(1.0 / physics.h_over_spacing, 1.0, D));
+    let grad_h = physics.density == DensityUpdate::Summation;
     (0..n_owners)
         .into_par_iter()
         .map(|i| {
@@ -238,14 +244,28 @@ pub fn pair_loop<const D: usize>(
                 if r == 0.0 {
                     continue;
                 }
-                let h = 0.5 * (hi + view.smoothing_length[j]);
+                let hj = view.smoothing_length[j];
+                let h = 0.5 * (hi + hj);
                 let (w, dw) = kernel.value_and_derivative(r, h, D);
                 let grad = rij * (dw / r);
                 let vij = vi - view.velocity[j];
                 let mj = view.mass[j];
                 let rhoj = view.density[j];
 
-                let mut pair_tensor = ti + view.stress_over_rho2[j];
+                let mut pair_tensor = if grad_h {
+                    // Springel & Hernquist (2002), Price (2012): each particle's stress
+                    // acts through its own kernel, W(h_i) or W(h_j); the energy equation
+                    // takes the i-side, consistent with the summed density.
+                    let (_, dwi) = kernel.value_and_derivative(r, hi, D);
+                    let (_, dwj) = kernel.value_and_derivative(r, hj, D);
+                    let (gi, gj) = (rij * (dwi / r), rij * (dwj / r));
+                    let own = ti * gi;
+                    d.acceleration += (own + view.stress_over_rho2[j] * gj) * mj;
+                    d.energy_rate -= mj * vij.dot(&own);
+                    Tensor::<D>::zeros()
+                } else {
+                    ti + view.stress_over_rho2[j]
+                };
                 if let Some(av) = &physics.viscosity {
                     let (pi, mu) = viscosity::monaghan_gingold(
                         av,
@@ -289,24 +309,32 @@ pub fn pair_loop<const D: usize>(
         .collect()
 }
 
-/// Summation density ρ_i = Σ_j m_j W(r_ij, h_ij) + m_i W(0, h_i).
+/// Summation density with each particle's own h, ρ_i = Σ_j m_j W(r_ij, h_i), and the
+/// grad-h factor Ω_i = 1 + h_i/(D ρ_i) Σ_j m_j ∂W/∂h (Price 2012, J. Comput. Phys.
+/// 231:759, eq. 95 with h ∝ ρ^(-1/D)).
 pub fn summation_density<const D: usize>(
     kernel: Kernel,
     view: &PairView<D>,
     neighbours: &NeighbourList,
     n_owners: usize,
-) -> Vec<f64> {
+) -> Vec<(f64, f64)> {
     (0..n_owners)
         .into_par_iter()
         .map(|i| {
             let (xi, hi) = (view.position[i], view.smoothing_length[i]);
-            let mut rho = view.mass[i] * kernel.value(0.0, hi, D);
+            let w0 = kernel.value(0.0, hi, D);
+            let mut rho = view.mass[i] * w0;
+            // ∂W/∂h = -(D W + r dW/dr)/h.
+            let mut drho_dh = -view.mass[i] * D as f64 * w0 / hi;
             for &j in neighbours.of(i) {
                 let j = j as usize;
                 let r = (xi - view.position[j]).norm();
-                rho += view.mass[j] * kernel.value(r, 0.5 * (hi + view.smoothing_length[j]), D);
+                let (w, dw) = kernel.value_and_derivative(r, hi, D);
+                rho += view.mass[j] * w;
+                drho_dh -= view.mass[j] * (D as f64 * w + r * dw) / hi;
             }
-            rho
+            let omega = 1.0 + hi / (D as f64 * rho) * drho_dh;
+            (rho, omega)
         })
         .collect()
 }

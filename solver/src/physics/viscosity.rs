@@ -25,7 +25,8 @@ pub fn monaghan_gingold<const D: usize>(
     )
 }
 
-/// Viscous time-step limit dt = C h / (c + 1.2 (α c + β max μ)) (Monaghan 1992).
+/// Viscous time-step limit dt = C h / (c + 0.6 (α c + β max μ)) (Monaghan 1992,
+/// ARA&A 30:543, for a particle with approaching neighbours.
 #[inline]
 pub fn viscous_dt(
     av: &ArtificialViscosity,
@@ -34,7 +35,7 @@ pub fn viscous_dt(
     sound_speed: f64,
     max_mu: f64,
 ) -> f64 {
-    cfl * h / (sound_speed + 1.2 * (av.alpha * sound_speed + av.beta * max_mu))
+    cfl * h / (sound_speed + 0.6 * (av.alpha * sound_speed + av.beta * max_mu))
 }
 
 #[cfg(test)]

@@ -1,0 +1,330 @@
+//! Bad input: a malformed or unphysical case file, a missing case file or a bad flag
+//! is refused with exit code 2 and ONE line on stderr, `error: <file>[:<line>]:
+//! `<key>`: <what is wrong and what is allowed>`, and nothing is written.
+//!
+//! The bad case files live in `tests/bad_cases/`; each differs from `valid.toml` in
+//! one field. The messages are snapshotted (`tests/snapshots/`) with the repository
+//! root written `<root>` and the test's scratch folder `<tmp>`.
+
+use crate::common::{case_file, root, scratch};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// `tests/bad_cases/<name>.toml`.
+fn bad_case(name: &str) -> PathBuf {
+    root()
+        .join("tests")
+        .join("bad_cases")
+        .join(format!("{name}.toml"))
+}
+
+/// What the message must name besides the file.
+enum Names<'a> {
+    /// A case key, quoted in backticks: `resolution.nx`.
+    Key(&'a str),
+    /// Only the file: it cannot be read, so it has no keys.
+    File,
+    /// A command-line flag, written as on the command line: --threads.
+    Flag(&'a str),
+}
+
+/// Runs `shatter run <case> --out <tmp>/out <extra...>` from an empty scratch folder,
+/// checks that it is refused as bad input without writing anything, snapshots the
+/// message as `snapshot` and returns it.
+fn refuse(snapshot: &str, case: &Path, extra: &[&str], names: Names) -> String {
+    let tmp = scratch(&format!("bad_input_{snapshot}"));
+    let out = tmp.join("out");
+    let output = Command::new(env!("CARGO_BIN_EXE_shatter"))
+        .current_dir(&tmp)
+        .arg("run")
+        .arg(case)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .args(extra)
+        .output()
+        .expect("shatter runs");
+    let stderr = String::from_utf8(output.stderr).expect("stderr is UTF-8");
+    let stdout = String::from_utf8(output.stdout).expect("stdout is UTF-8");
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "bad input exits with 2; stderr: {stderr}"
+    );
+    assert!(stdout.is_empty(), "nothing on stdout, got {stdout:?}");
+    let line = stderr
+        .strip_suffix('\n')
+        .unwrap_or_else(|| panic!("stderr ends with a newline: {stderr:?}"));
+    assert!(!line.contains('\n'), "stderr is one line, got {stderr:?}");
+    assert!(
+        line.starts_with("error: "),
+        "the message starts with `error: `, got {line:?}"
+    );
+    let file = case.file_name().unwrap().to_str().unwrap();
+    match names {
+        Names::File => assert!(line.contains(file), "the message names {file}: {line:?}"),
+        Names::Key(key) => {
+            assert!(line.contains(file), "the message names {file}: {line:?}");
+            assert!(
+                line.contains(&format!("`{key}`")),
+                "the message names `{key}`: {line:?}"
+            );
+        }
+        Names::Flag(flag) => {
+            assert!(line.contains(flag), "the message names {flag}: {line:?}")
+        }
+    }
+    assert!(!out.exists(), "no output directory for bad input");
+    let written: Vec<_> = std::fs::read_dir(&tmp)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(written.is_empty(), "nothing written, found {written:?}");
+    let stable = line
+        .replace(tmp.to_str().unwrap(), "<tmp>")
+        .replace(root().to_str().unwrap(), "<root>");
+    insta::assert_snapshot!(snapshot, stable);
+    stable
+}
+
+/// A bad case file from `tests/bad_cases/`, refused for `key`.
+fn refuse_case(name: &str, key: &str) -> String {
+    refuse(name, &bad_case(name), &[], Names::Key(key))
+}
+
+/// The valid base case with `args` added, refused for `key`.
+fn refuse_flags(snapshot: &str, args: &[&str], names: Names) -> String {
+    refuse(snapshot, &bad_case("valid"), args, names)
+}
+
+#[test]
+fn the_base_of_the_bad_cases_is_valid() {
+    let case = shatter_cases::load_case(&bad_case("valid"), None, &[]).expect("valid.toml loads");
+    assert_eq!(case.spec.bodies.len(), 1);
+    // And so are the overrides the --set cases get wrong.
+    shatter_cases::load_case(
+        &bad_case("valid"),
+        None,
+        &[
+            "resolution.nx=60".into(),
+            "numerics.h_over_spacing=1.5".into(),
+        ],
+    )
+    .expect("valid overrides apply");
+}
+
+#[test]
+fn shipped_cases_load_at_both_tiers() {
+    // The overrides the bad cases get wrong work on the shipped cases.
+    for name in ["piston", "sod", "oscillating_plate", "spinning_body"] {
+        for tier in ["quick", "full"] {
+            shatter_cases::load_case(&case_file(name), Some(tier), &[])
+                .unwrap_or_else(|e| panic!("{name} at tier {tier}: {e}"));
+        }
+    }
+    let sod = shatter_cases::load_case(
+        &case_file("sod"),
+        Some("quick"),
+        &[
+            "resolution.nx=1600".into(),
+            "bodies.1.spacing_factor=8".into(),
+        ],
+    )
+    .expect("sod with overrides");
+    assert_eq!(sod.spec.resolution.nx, 1600);
+    assert_eq!(sod.spec.bodies[1].spacing_factor, 8.0);
+}
+
+#[test]
+fn malformed_toml() {
+    let msg = refuse_case("malformed", "physics.packages");
+    assert!(msg.contains(".toml:"), "a syntax error has its line: {msg}");
+}
+
+#[test]
+fn unknown_key() {
+    let msg = refuse_case("unknown_key", "resolution.nxx");
+    assert!(msg.contains("`nx`"), "lists the allowed keys: {msg}");
+}
+
+#[test]
+fn wrong_type() {
+    refuse_case("wrong_type", "resolution.nx");
+}
+
+#[test]
+fn missing_required_key() {
+    refuse_case("missing_key", "time.end");
+}
+
+#[test]
+fn unknown_material() {
+    let msg = refuse_case("unknown_material", "bodies.0.material");
+    for known in ["copper_maire", "steel_304", "ideal_gas_1_4"] {
+        assert!(msg.contains(known), "lists the known materials: {msg}");
+    }
+}
+
+#[test]
+fn negative_density() {
+    refuse_case("negative_density", "bodies.0.density");
+}
+
+#[test]
+fn zero_density() {
+    refuse_case("zero_density", "bodies.0.density");
+}
+
+#[test]
+fn zero_resolution() {
+    refuse_case("zero_resolution", "resolution.nx");
+}
+
+#[test]
+fn zero_end_time() {
+    refuse_case("zero_end_time", "time.end");
+}
+
+#[test]
+fn negative_end_time() {
+    refuse_case("negative_end_time", "time.end");
+}
+
+#[test]
+fn zero_h_over_spacing() {
+    refuse_case("zero_h_over_spacing", "numerics.h_over_spacing");
+}
+
+#[test]
+fn negative_h_over_spacing() {
+    refuse_case("negative_h_over_spacing", "numerics.h_over_spacing");
+}
+
+#[test]
+fn eos_bounds_inverted() {
+    refuse_case("eos_bounds_inverted", "materials.soft_copper.eos.eta_min");
+}
+
+#[test]
+fn overlapping_bodies() {
+    refuse_case("overlapping_bodies", "bodies.1.shape");
+}
+
+#[test]
+fn probe_outside_every_body() {
+    refuse_case("probe_outside", "output.probes.0.region");
+}
+
+#[test]
+fn unknown_package() {
+    let msg = refuse_case("unknown_package", "physics.packages");
+    assert!(
+        msg.contains("`deviatoric_stress`"),
+        "lists the packages: {msg}"
+    );
+}
+
+#[test]
+fn set_unknown_key_path() {
+    refuse_flags(
+        "set_unknown_key_path",
+        &["--set", "resolution.nxx=100"],
+        Names::Key("resolution.nxx"),
+    );
+}
+
+#[test]
+fn set_unknown_table() {
+    refuse_flags(
+        "set_unknown_table",
+        &["--set", "resolutions.nx=100"],
+        Names::Key("resolutions"),
+    );
+}
+
+#[test]
+fn set_wrong_type() {
+    refuse_flags(
+        "set_wrong_type",
+        &["--set", "resolution.nx=many"],
+        Names::Key("resolution.nx"),
+    );
+}
+
+#[test]
+fn set_unphysical_value() {
+    let msg = refuse_flags(
+        "set_unphysical_value",
+        &["--set", "time.end=-1"],
+        Names::Key("time.end"),
+    );
+    assert!(
+        msg.contains("--set"),
+        "says the value came from --set: {msg}"
+    );
+}
+
+#[test]
+fn set_without_equals() {
+    refuse_flags(
+        "set_without_equals",
+        &["--set", "resolution.nx"],
+        Names::Key("resolution.nx"),
+    );
+}
+
+#[test]
+fn unknown_tier() {
+    refuse_flags("unknown_tier", &["--tier", "huge"], Names::Key("tiers"));
+}
+
+#[test]
+fn zero_threads() {
+    // Checked before the case is read, so the message names the flag, not the file.
+    refuse_flags(
+        "zero_threads",
+        &["--threads", "0"],
+        Names::Flag("--threads"),
+    );
+}
+
+#[test]
+fn missing_case_file() {
+    // In the scratch folder `refuse` uses, so that the path snapshots as `<tmp>`.
+    let case = scratch("bad_input_missing_case_file").join("no_such_case.toml");
+    let msg = refuse("missing_case_file", &case, &[], Names::File);
+    assert!(msg.contains("<tmp>/no_such_case.toml"), "{msg}");
+}
+
+#[test]
+fn bad_input_keeps_an_existing_output_directory() {
+    let tmp = scratch("bad_input_keeps_existing_output");
+    let out = tmp.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let keep = out.join("keep.txt");
+    std::fs::write(&keep, "results of an earlier run\n").unwrap();
+    let before = std::fs::metadata(&keep).unwrap().modified().unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_shatter"))
+        .current_dir(&tmp)
+        .arg("run")
+        .arg(bad_case("negative_density"))
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .expect("shatter runs");
+    assert_eq!(output.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_to_string(&keep).unwrap(),
+        "results of an earlier run\n"
+    );
+    assert_eq!(
+        std::fs::metadata(&keep).unwrap().modified().unwrap(),
+        before
+    );
+    let entries: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(entries, vec![std::ffi::OsString::from("keep.txt")]);
+}
