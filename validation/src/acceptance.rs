@@ -253,7 +253,17 @@ fn piston(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceErro
     ])
 }
 
-fn plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
+/// The plate's tip period (s) in a run and the thin-plate period it is compared with.
+pub fn plate_periods(run_dir: &Path) -> Result<(f64, f64), AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    let validation = rec.spec("/validation")?.clone();
+    plate_period_pair(&rec, &validation)
+}
+
+fn plate_period_pair(rec: &Record, validation: &Value) -> Result<(f64, f64), AcceptanceError> {
     let m = rec.material_of_body(0)?;
     let k = m
         .pointer("/eos/bulk_modulus")
@@ -277,6 +287,12 @@ fn plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError
     let t = rec.column(&h, "time")?;
     let vy = rec.column(&h, "tip_vy")?;
     let period = period_from_all_crossings(t, vy).unwrap_or(f64::NAN);
+    Ok((period, reference))
+}
+
+fn plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
+    let (period, reference) = plate_period_pair(rec, validation)?;
+    let h = rec.history()?;
     let spacing = rec
         .summary
         .extra
@@ -295,7 +311,7 @@ fn plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError
             reference,
             num(validation, "period_tolerance").unwrap_or(0.05),
         )
-        .with_note("tip period (s) against thin-plate theory, Gray et al. 2001"),
+        .with_note("tip period (s) of one run against thin-plate theory (Gray et al. 2001); the error is O(dx/H)"),
         Check::at_least(
             "plate.min_pair_distance_over_spacing",
             min_pair / spacing,

@@ -26,7 +26,7 @@ pub use grady_kipp::{
 };
 pub use metrics::{
     front_position, l1_error, observed_order, period_from_all_crossings, period_from_crossings,
-    relative_error,
+    relative_error, richardson_extrapolation,
 };
 pub use piston::{MieGruneisen, PistonError, PistonProblem, PistonSolution, PistonState};
 pub use plate::{

@@ -47,6 +47,41 @@ pub fn observed_order(hs: &[f64], errors: &[f64]) -> f64 {
     if sxx == 0.0 { f64::NAN } else { sxy / sxx }
 }
 
+/// Richardson extrapolation of a quantity computed at three resolutions: fits
+/// f(h) = f∞ + C h^q through the three points (Roache 1998, "Verification and
+/// Validation in Computational Science and Engineering", §5.4, for unequal
+/// refinement ratios) and returns (f∞, q). `None` when the differences do not
+/// shrink monotonically with h (no asymptotic range) or q leaves [0.1, 8].
+pub fn richardson_extrapolation(hs: [f64; 3], values: [f64; 3]) -> Option<(f64, f64)> {
+    let mut pts: Vec<(f64, f64)> = hs.iter().cloned().zip(values.iter().cloned()).collect();
+    pts.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let [(h1, f1), (h2, f2), (h3, f3)] = [pts[0], pts[1], pts[2]];
+    if !(h1 > h2 && h2 > h3 && h3 > 0.0) {
+        return None;
+    }
+    let ratio = (f1 - f2) / (f2 - f3);
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return None;
+    }
+    // (f1 - f2)/(f2 - f3) = (h1^q - h2^q)/(h2^q - h3^q), increasing in q: bisect.
+    let g = |q: f64| (h1.powf(q) - h2.powf(q)) / (h2.powf(q) - h3.powf(q)) - ratio;
+    let (mut lo, mut hi) = (0.1, 8.0);
+    if g(lo) * g(hi) > 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if g(lo) * g(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let q = 0.5 * (lo + hi);
+    let c = (f1 - f2) / (h1.powf(q) - h2.powf(q));
+    Some((f3 - c * h3.powf(q), q))
+}
+
 /// Position of the right-most crossing of `level` by the profile (xs, values), linearly
 /// interpolated between neighbouring points after sorting by x (particles need not be
 /// ordered). "Right-most" because the fronts of the reference cases travel in +x into
@@ -218,5 +253,17 @@ mod tests {
             period,
             max_relative = 1e-3
         );
+    }
+
+    #[test]
+    fn richardson_recovers_a_power_law_limit() {
+        // f = 2 + 0.5 h^1.3 at unequal refinements.
+        let hs = [0.2, 0.14, 0.1];
+        let f = hs.map(|h: f64| 2.0 + 0.5 * h.powf(1.3));
+        let (limit, q) = richardson_extrapolation(hs, f).unwrap();
+        assert!((limit - 2.0).abs() < 1e-9, "{limit}");
+        assert!((q - 1.3).abs() < 1e-6, "{q}");
+        // Oscillating differences have no asymptotic range.
+        assert!(richardson_extrapolation(hs, [1.0, 1.2, 1.1]).is_none());
     }
 }
