@@ -75,6 +75,23 @@ fn run_dim<const D: usize>(
     write_atomic(&out_dir.join("case.toml"), resolved.as_bytes())?;
 
     let scene = shatter_cases::build_scene::<D>(case);
+    let flaw_record = match (&scene.flaws, &spec.damage) {
+        (Some(flaws), Some(damage)) => {
+            let mut table = CsvTable::new(&["node", "threshold"]);
+            for node in 0..scene.particles.len() {
+                for &t in flaws.of(node) {
+                    table.row(&[node as f64, t]);
+                }
+            }
+            table.write(&out_dir.join("flaws.csv"))?;
+            let spacing = shatter_cases::build::base_spacing(spec).0;
+            let volume: f64 = shatter_cases::build::flaw_volumes(&scene.particles, damage, spacing)
+                .iter()
+                .sum();
+            Some((volume, flaws.total()))
+        }
+        _ => None,
+    };
     let probes: Vec<Probe> = spec
         .output
         .probes
@@ -131,6 +148,8 @@ fn run_dim<const D: usize>(
     let mut snapshots = Vec::new();
     let mut next_snapshot = 0;
     let mut next_history = 0.0;
+    let damage_on = has(PackageName::TensileDamage);
+    let mut last_fragments: Option<String> = None;
 
     let bar = if options.progress {
         let b = ProgressBar::new(1000);
@@ -182,6 +201,11 @@ fn run_dim<const D: usize>(
         {
             let file = format!("snapshot_{next_snapshot:03}.csv");
             write_snapshot(&sim, strength, &out_dir.join(&file))?;
+            if damage_on {
+                let frag_file = format!("fragments_{next_snapshot:03}.csv");
+                write_fragments(&sim, &out_dir.join(&frag_file))?;
+                last_fragments = Some(frag_file);
+            }
             snapshots.push(SnapshotRef {
                 time: sim.time,
                 file,
@@ -251,6 +275,14 @@ fn run_dim<const D: usize>(
     put("initial_dt", sim.initial_dt.into());
     put("spacing", shatter_cases::build::base_spacing(spec).0.into());
     put("history", "history.csv".into());
+    if let Some(f) = &last_fragments {
+        put("fragments", f.as_str().into());
+    }
+    if let Some((volume, count)) = flaw_record {
+        put("flaw_volume", volume.into());
+        put("n_flaws", count.into());
+        put("flaws", "flaws.csv".into());
+    }
     put(
         "energy",
         serde_json::json!({
@@ -360,6 +392,40 @@ fn write_snapshot<const D: usize>(
                 row.push(sd[(0, 1)]);
             }
         }
+        t.row(&row);
+    }
+    t.write(path)
+}
+
+/// Fragments (friends-of-friends over nodes below the damage threshold) of the
+/// current state, heaviest first.
+fn write_fragments<const D: usize>(sim: &Simulation<D>, path: &Path) -> Result<(), WriteError> {
+    use shatter_solver::fragments::{
+        DEFAULT_DAMAGE_THRESHOLD, DEFAULT_LINKING_LENGTH, find_fragments,
+    };
+    let s = &sim.state;
+    let (fragments, _) = find_fragments(
+        &s.position,
+        &s.velocity,
+        &s.mass,
+        &s.smoothing_length,
+        &s.damage,
+        &s.id,
+        DEFAULT_DAMAGE_THRESHOLD,
+        DEFAULT_LINKING_LENGTH,
+    );
+    let axes = ["x", "y", "z"];
+    let vel = ["vx", "vy", "vz"];
+    let mut cols: Vec<&str> = vec!["fragment", "mass", "nodes"];
+    cols.extend_from_slice(&axes[..D]);
+    cols.extend_from_slice(&vel[..D]);
+    cols.extend_from_slice(&["xmin", "xmax"]);
+    let mut t = CsvTable::new(&cols);
+    for (k, f) in fragments.iter().enumerate() {
+        let mut row = vec![k as f64, f.mass, f.nodes as f64];
+        row.extend_from_slice(&f.centre_of_mass);
+        row.extend_from_slice(&f.velocity);
+        row.extend_from_slice(&[f.axis_extent.0, f.axis_extent.1]);
         t.row(&row);
     }
     t.write(path)

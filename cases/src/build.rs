@@ -360,9 +360,18 @@ pub fn build_scene<const D: usize>(case: &LoadedCase) -> Scene<D> {
                 epsilon: p.xsph.as_ref().map_or(0.5, |x| x.epsilon),
             },
             PackageName::VelocityGradientCorrection => solver::Package::VelocityGradientCorrection,
+            PackageName::TensileDamage => solver::Package::TensileDamage(damage_options(spec)),
         })
         .collect();
+    let flaws = match (
+        &spec.damage,
+        p.packages.contains(&PackageName::TensileDamage),
+    ) {
+        (Some(d), true) => Some(seed_flaws(&particles, d, dx)),
+        _ => None,
+    };
     Scene {
+        flaws,
         particles,
         materials,
         packages,
@@ -378,4 +387,68 @@ pub fn build_scene<const D: usize>(case: &LoadedCase) -> Scene<D> {
             min_dt_fraction: spec.numerics.min_dt_fraction,
         },
     }
+}
+
+fn damage_options(spec: &CaseSpec) -> solver::damage::DamageOptions {
+    let d = spec
+        .damage
+        .as_ref()
+        .expect("validated: tensile_damage needs [damage]");
+    solver::damage::DamageOptions {
+        growth_radius: match d.growth_radius {
+            GrowthRadiusName::KernelExtent => solver::damage::GrowthRadius::KernelExtent,
+            GrowthRadiusName::SmoothingLength => solver::damage::GrowthRadius::SmoothingLength,
+        },
+        crack_speed_fraction: d.crack_speed_fraction,
+    }
+}
+
+/// Flaw volume of each particle (m³): its D-volume times the out-of-plane thickness
+/// (2-D) or cross-section (1-D), the thickness defaulting to the node spacing.
+pub fn flaw_volumes<const D: usize>(
+    particles: &ParticleState<D>,
+    damage: &DamageSpec,
+    spacing: f64,
+) -> Vec<f64> {
+    let t = damage.thickness.unwrap_or(spacing);
+    (0..particles.len())
+        .map(|i| {
+            let v = particles.mass[i] / particles.density[i];
+            match D {
+                1 => v * t * t,
+                2 => v * t,
+                _ => v,
+            }
+        })
+        .collect()
+}
+
+fn seed_flaws<const D: usize>(
+    particles: &ParticleState<D>,
+    damage: &DamageSpec,
+    spacing: f64,
+) -> solver::flaws::Flaws {
+    let volumes = flaw_volumes(particles, damage, spacing);
+    let mut origin = Vector::<D>::from_element(f64::INFINITY);
+    for x in &particles.position {
+        origin = origin.inf(x);
+    }
+    // A tenth of the spacing separates every lattice point; the key, not the
+    // particle's index, seeds its flaws.
+    let keys: Vec<u64> = particles
+        .position
+        .iter()
+        .map(|x| solver::flaws::position_key(x, &origin, 0.1 * spacing))
+        .collect();
+    let weibull = solver::flaws::Weibull {
+        k: damage.weibull_k,
+        m: damage.weibull_m,
+    };
+    let seeding = match damage.seeding {
+        SeedingName::BenzAsphaug => solver::flaws::FlawSeeding::BenzAsphaug,
+        SeedingName::NodeLocal => solver::flaws::FlawSeeding::NodeLocal {
+            flaws_per_node: damage.flaws_per_node,
+        },
+    };
+    solver::flaws::seed_flaws(&volumes, &keys, &weibull, &seeding, damage.seed)
 }

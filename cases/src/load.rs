@@ -383,6 +383,46 @@ pub fn validate(
             "\"plasticity\" needs \"deviatoric_stress\"".into(),
         );
     }
+    let damage_on = spec.physics.packages.contains(&PackageName::TensileDamage);
+    match (&spec.damage, damage_on) {
+        (None, true) => return err(
+            "damage",
+            "the \"tensile_damage\" package needs a [damage] table with weibull_k and weibull_m"
+                .into(),
+        ),
+        (Some(d), _) => {
+            positive(
+                path,
+                source,
+                "damage.weibull_k",
+                d.weibull_k,
+                "flaw density in flaws per m³",
+            )?;
+            positive(
+                path,
+                source,
+                "damage.weibull_m",
+                d.weibull_m,
+                "Weibull exponent",
+            )?;
+            if let Some(t) = d.thickness {
+                positive(path, source, "damage.thickness", t, "thickness in metres")?;
+            }
+            if !(d.crack_speed_fraction > 0.0 && d.crack_speed_fraction <= 1.0) {
+                return err(
+                    "damage.crack_speed_fraction",
+                    format!(
+                        "must lie in (0, 1] (c_g/c_l; 0.4 for Grady-Kipp), got {}",
+                        d.crack_speed_fraction
+                    ),
+                );
+            }
+            if d.flaws_per_node == 0 {
+                return err("damage.flaws_per_node", "must be at least 1".into());
+            }
+        }
+        (None, false) => {}
+    }
     if spec.bodies.is_empty() {
         return err("bodies", "a case needs at least one body".into());
     }

@@ -22,6 +22,9 @@ pub struct CaseSpec {
     pub loading: Option<LoadingSpec>,
     #[serde(default)]
     pub output: OutputSpec,
+    /// Weibull flaws and the damage model, for the `tensile_damage` package.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damage: Option<DamageSpec>,
     /// Overrides (dotted key → value) applied for each tier, e.g. `[tiers.quick]`.
     #[serde(default)]
     pub tiers: BTreeMap<String, toml::Table>,
@@ -126,6 +129,7 @@ pub enum PackageName {
     ArtificialStress,
     Xsph,
     VelocityGradientCorrection,
+    TensileDamage,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
@@ -378,4 +382,55 @@ pub struct OutputSpec {
 pub struct ProbeSpec {
     pub name: String,
     pub region: RegionSpec,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SeedingName {
+    /// ε_j = (j/kV)^(1/m) assigned to random nodes until each has one (Benz & Asphaug).
+    #[default]
+    BenzAsphaug,
+    /// Each node draws `flaws_per_node` flaws from its own volume (Owen).
+    NodeLocal,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GrowthRadiusName {
+    /// R_s = kernel extent · h (2h for the cubic spline; Spheral).
+    #[default]
+    KernelExtent,
+    /// R_s = h (miluphcuda).
+    SmoothingLength,
+}
+
+/// Weibull flaws n(ε) = k ε^m per unit volume, and the crack-growth model.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DamageSpec {
+    /// Weibull k (flaws per m³).
+    pub weibull_k: f64,
+    /// Weibull m.
+    pub weibull_m: f64,
+    #[serde(default)]
+    pub seed: u64,
+    #[serde(default)]
+    pub seeding: SeedingName,
+    #[serde(default = "default_flaws_per_node")]
+    pub flaws_per_node: u32,
+    /// Out-of-plane thickness (m) giving a 2-D node its flaw volume (area · thickness);
+    /// default the node spacing, so each node is a cube as in 3-D.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
+    #[serde(default)]
+    pub growth_radius: GrowthRadiusName,
+    #[serde(default = "default_crack_speed")]
+    pub crack_speed_fraction: f64,
+}
+
+fn default_flaws_per_node() -> u32 {
+    10
+}
+fn default_crack_speed() -> f64 {
+    0.4
 }

@@ -5,6 +5,9 @@
 //! given a [`scene::Scene`] and advanced by [`simulation::Simulation::step`].
 
 pub mod boundary;
+pub mod damage;
+pub mod flaws;
+pub mod fragments;
 pub mod kernel;
 pub mod material;
 pub mod neighbours;

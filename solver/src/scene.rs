@@ -67,6 +67,8 @@ pub enum Package {
     Xsph {
         epsilon: f64,
     },
+    /// Benz-Asphaug / Grady-Kipp tensile damage on the scene's Weibull flaws.
+    TensileDamage(crate::damage::DamageOptions),
     /// Velocity gradient multiplied by the inverse of the renormalisation matrix
     /// M_i = -Σ V_j r_ij ⊗ ∇W_ij (Randles & Libersky 1996), exact for linear fields.
     VelocityGradientCorrection,
@@ -82,6 +84,7 @@ impl Package {
             Package::ArtificialStress(_) => "artificial_stress",
             Package::Xsph { .. } => "xsph",
             Package::VelocityGradientCorrection => "velocity_gradient_correction",
+            Package::TensileDamage(_) => "tensile_damage",
         }
     }
 }
@@ -132,4 +135,6 @@ pub struct Scene<const D: usize> {
     pub motions: Vec<Motion<D>>,
     pub mirrors: Vec<MirrorPlane<D>>,
     pub monitor: MonitorOptions,
+    /// Weibull flaws of every particle (in creation order), for the damage package.
+    pub flaws: Option<crate::flaws::Flaws>,
 }

@@ -99,6 +99,20 @@ impl<const D: usize> Simulation<D> {
                 )));
             }
         }
+        if scene
+            .packages
+            .iter()
+            .any(|p| matches!(p, crate::scene::Package::TensileDamage(_)))
+        {
+            match &scene.flaws {
+                Some(f) if f.start.len() == scene.particles.len() + 1 => {}
+                _ => {
+                    return Err(SolverError::Scene(
+                        "the tensile_damage package needs flaws for every particle".into(),
+                    ));
+                }
+            }
+        }
         let physics = Physics::from_packages(
             &scene.packages,
             scene.kernel,
@@ -263,6 +277,9 @@ impl<const D: usize> Simulation<D> {
         }
         let mut s = std::mem::take(&mut self.state);
         self.finalise(&mut s);
+        if self.physics.damage.is_some() {
+            self.grow_damage(&mut s, dt);
+        }
         let power = self.held_power(&s);
         self.boundary_work += half * (self.boundary_power + power);
         self.boundary_power = power;
@@ -456,6 +473,62 @@ impl<const D: usize> Simulation<D> {
 }
 
 impl<const D: usize> Simulation<D> {
+    /// Grows each node's damage over `dt` from its activated flaws.
+    fn grow_damage(&self, s: &mut ParticleState<D>, dt: f64) {
+        let (Some(options), Some(flaws)) = (self.physics.damage, self.scene.flaws.as_ref()) else {
+            return;
+        };
+        let materials = &self.scene.materials;
+        let extent = self.physics.kernel.extent();
+        let (density, energy, stress_field, plastic, material, h, id) = (
+            &s.density,
+            &s.specific_internal_energy,
+            &s.deviatoric_stress,
+            &s.plastic_strain,
+            &s.material,
+            &s.smoothing_length,
+            &s.id,
+        );
+        s.damage.par_iter_mut().enumerate().for_each(|(i, d)| {
+            let mat = &materials[material[i] as usize];
+            let rho = density[i];
+            let (p, c2) = mat.eos.pressure_and_sound_speed2(rho, energy[i]);
+            let (g, _) = mat
+                .strength
+                .modulus_and_yield(rho, energy[i], p, plastic[i]);
+            let bulk = rho * c2;
+            let young = crate::damage::young_modulus(bulk, g);
+            if young <= 0.0 {
+                return;
+            }
+            // Undamaged stress: the state keeps S and the EOS pressure unreduced.
+            let sdev = &stress_field[i];
+            let sigma = sdev - Tensor::<D>::identity() * p;
+            let (szz, mult) = crate::tensor::out_of_plane_deviator(sdev);
+            let out_of_plane = if mult > 0.0 {
+                szz - p
+            } else {
+                f64::NEG_INFINITY
+            };
+            let strain = crate::damage::max_principal_stress(&sigma, out_of_plane) / young;
+            let thresholds = flaws.of(id[i] as usize);
+            let n_active = crate::damage::active_flaws(thresholds, strain);
+            let c_l = ((bulk + 4.0 / 3.0 * g) / rho).sqrt();
+            let radius = match options.growth_radius {
+                crate::damage::GrowthRadius::KernelExtent => extent * h[i],
+                crate::damage::GrowthRadius::SmoothingLength => h[i],
+            };
+            *d = crate::damage::grow(
+                *d,
+                n_active,
+                thresholds.len(),
+                options.crack_speed_fraction * c_l,
+                radius,
+                dt,
+            );
+        });
+    }
+
     /// Smallest distance between two particles (ghosts excluded) at the last
     /// evaluation: the tensile-instability clumping monitor.
     pub fn min_pair_distance(&self) -> f64 {

@@ -127,6 +127,7 @@ pub fn analyse(run_dir: &Path) -> Result<Vec<Check>, AcceptanceError> {
         Some("piston") => checks.extend(piston(&rec, &validation)?),
         Some("plate") => checks.extend(plate(&rec, &validation)?),
         Some("spinning") => checks.extend(spinning(&rec, &validation)?),
+        Some("tensile_rod") => checks.extend(tensile_rod(&rec, &validation)?),
         Some(other) => {
             return Err(rec.missing(format!("a reference for validation kind `{other}`")));
         }
@@ -363,5 +364,137 @@ fn spinning(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceEr
         .with_note(format!("over {:.3} rad of rotation", angle)),
         Check::at_most("spinning.max_principal_axis_lag", worst_axis, 1e-3)
             .with_note("radians, principal axis against the body's rotation"),
+    ])
+}
+
+/// Fragment statistics of a tensile-rod run against Grady-Kipp.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RodFragments {
+    /// Fragments holding ≥ 1 % of the rod's mass, minus one.
+    pub breaks: usize,
+    /// Mean axial extent (m) of those fragments.
+    pub mean_length: f64,
+    /// Grady-Kipp expected fragment size L(ε̇) (m).
+    pub expected_size: f64,
+    /// Grady-Kipp expected number of breaks across the rod, L_rod/L - 1.
+    pub expected_breaks: f64,
+    /// Masses of all fragments (kg per unit depth), heaviest first.
+    pub masses: Vec<f64>,
+}
+
+/// Fragments of the last snapshot of a tensile-rod run, with the Grady-Kipp reference
+/// from the run's own material (c_l at ρ0), Weibull k, m and strain rate 2 v0/L.
+pub fn rod_fragments(run_dir: &Path) -> Result<RodFragments, AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    let validation = rec.spec("/validation")?.clone();
+    rod_fragment_stats(&rec, &validation)
+}
+
+fn rod_fragment_stats(rec: &Record, validation: &Value) -> Result<RodFragments, AcceptanceError> {
+    let file = rec
+        .summary
+        .extra
+        .get("fragments")
+        .and_then(Value::as_str)
+        .ok_or_else(|| rec.missing("a fragments file in the summary"))?
+        .to_string();
+    let table = read_time_series_csv(rec.dir.join(file))?;
+    let masses = rec.column(&table, "mass")?.to_vec();
+    let xmin = rec.column(&table, "xmin")?.to_vec();
+    let xmax = rec.column(&table, "xmax")?.to_vec();
+    let total: f64 = masses.iter().sum();
+    let big: Vec<usize> = (0..masses.len())
+        .filter(|&i| masses[i] >= 0.01 * total)
+        .collect();
+    let mean_length = big.iter().map(|&i| xmax[i] - xmin[i]).sum::<f64>() / big.len().max(1) as f64;
+    let m = rec.material_of_body(0)?;
+    let g = |p: &str| {
+        m.pointer(p)
+            .and_then(Value::as_f64)
+            .ok_or_else(|| rec.missing(format!("material {p}")))
+    };
+    let (rho0, c0, g0) = (g("/eos/rho0")?, g("/eos/c0")?, g("/strength/g0")?);
+    let c_l = crate::grady_kipp::longitudinal_speed(rho0 * c0 * c0, g0, rho0);
+    let (k, wm) = (
+        rec.spec_f64("/damage/weibull_k")?,
+        rec.spec_f64("/damage/weibull_m")?,
+    );
+    let v0 = rec.spec_f64("/loading/v0")?;
+    let rod_length =
+        num(validation, "rod_length").ok_or_else(|| rec.missing("validation.rod_length"))?;
+    let rate = crate::grady_kipp::rod_strain_rate(v0, rod_length);
+    let expected_size = crate::grady_kipp::grady_kipp_fragment_size(c_l, k, wm, rate);
+    Ok(RodFragments {
+        breaks: big.len().saturating_sub(1),
+        mean_length,
+        expected_size,
+        expected_breaks: crate::grady_kipp::expected_breaks(rod_length, expected_size),
+        masses,
+    })
+}
+
+/// Weibull statistics of a run's seeded flaws (flaws.csv): the count-law deviation
+/// (Benz-Asphaug sequence: exact to rounding), the chi-square p-value of the
+/// flaws-per-node histogram against random assignment stopped at full coverage, and
+/// the total against the coupon-collector expectation N·H_N.
+pub fn flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64, f64), AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    let table = read_time_series_csv(run_dir.join("flaws.csv"))?;
+    let node = rec.column(&table, "node")?;
+    let thresholds = rec.column(&table, "threshold")?;
+    let volume = rec
+        .summary
+        .extra
+        .get("flaw_volume")
+        .and_then(Value::as_f64)
+        .ok_or_else(|| rec.missing("flaw_volume"))?;
+    let (k, m) = (
+        rec.spec_f64("/damage/weibull_k")?,
+        rec.spec_f64("/damage/weibull_m")?,
+    );
+    let deviation = crate::weibull::count_law_max_deviation(thresholds, k, volume, m);
+    let n_nodes = rec.summary.n_particles as usize;
+    let mut per_node = vec![0usize; n_nodes];
+    for &i in node {
+        per_node[i as usize] += 1;
+    }
+    let max_count = per_node.iter().cloned().max().unwrap_or(0);
+    let mut observed = vec![0.0; max_count + 1];
+    for &c in &per_node {
+        observed[c] += 1.0;
+    }
+    let mut expected = crate::weibull::flaws_per_node_expected(n_nodes, thresholds.len());
+    expected.resize(observed.len().max(expected.len()), 0.0);
+    observed.resize(expected.len(), 0.0);
+    let (_, _, p) = crate::weibull::chi_square_test_with_constraints(&observed, &expected, 5.0, 1);
+    let coupon = crate::weibull::coupon_collector_expected_total(n_nodes);
+    Ok((deviation, p, thresholds.len() as f64, coupon))
+}
+
+fn tensile_rod(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
+    let f = rod_fragment_stats(rec, validation)?;
+    let (deviation, p, total, coupon) = flaw_statistics(rec.dir)?;
+    Ok(vec![
+        Check::within_absolute("rod.breaks", f.breaks as f64, f.expected_breaks, 1.5)
+            .with_note("fragments ≥ 1 % of the rod's mass, minus one, against L_rod/L_GK - 1"),
+        Check::within_relative(
+            "rod.mean_fragment_length",
+            f.mean_length,
+            f.expected_size,
+            0.5,
+        )
+        .with_note("mean axial extent (m) against the Grady-Kipp size"),
+        Check::at_most("weibull.count_law_max_deviation", deviation, 1.0)
+            .with_note("max |j - kVε_j^m| over sorted thresholds"),
+        Check::at_least("weibull.flaws_per_node_chi2_p", p, 0.01)
+            .with_note("against random assignment stopped at full coverage"),
+        Check::within_relative("weibull.total_flaws", total, coupon, 0.1)
+            .with_note("against N·H_N"),
     ])
 }

@@ -30,6 +30,7 @@ pub struct Physics {
     pub artificial_stress: Option<ArtificialStress>,
     pub xsph: Option<f64>,
     pub gradient_correction: bool,
+    pub damage: Option<crate::damage::DamageOptions>,
     pub h_over_spacing: f64,
     pub cfl: f64,
 }
@@ -50,6 +51,7 @@ impl Physics {
             artificial_stress: None,
             xsph: None,
             gradient_correction: false,
+            damage: None,
             h_over_spacing,
             cfl,
         };
@@ -62,6 +64,7 @@ impl Physics {
                 Package::ArtificialStress(s) => p.artificial_stress = Some(*s),
                 Package::Xsph { epsilon } => p.xsph = Some(*epsilon),
                 Package::VelocityGradientCorrection => p.gradient_correction = true,
+                Package::TensileDamage(options) => p.damage = Some(*options),
             }
         }
         p

@@ -1,0 +1,141 @@
+//! Benz-Asphaug / Grady-Kipp tensile damage (Benz & Asphaug 1994, Icarus 107:98;
+//! Grady & Kipp 1980; physics.md §3).
+//!
+//! Each node carries its sorted Weibull activation strains. The local strain is the
+//! largest principal tensile stress of the undamaged material over Young's modulus;
+//! with n_act of n_tot flaws active, d(D^(1/3))/dt = n_act c_g / R_s with
+//! c_g = 0.4 c_l, capped by (n_act/n_tot)^(1/3). D never decreases. Damage acts on
+//! the stress in `physics::hydro::total_stress`.
+
+use crate::flaws::Flaws;
+use crate::tensor::{Tensor, symmetric_eigen};
+
+/// Radius R_s over which a crack grows to damage a node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GrowthRadius {
+    /// The kernel's support radius, extent·h (2h for the cubic spline): Spheral's choice
+    /// and shatter's default.
+    KernelExtent,
+    /// h itself: miluphcuda's choice (growth twice as fast with the cubic spline).
+    SmoothingLength,
+}
+
+/// Options of the damage package.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DamageOptions {
+    pub growth_radius: GrowthRadius,
+    /// c_g / c_l (0.4: Grady & Kipp).
+    pub crack_speed_fraction: f64,
+}
+
+impl Default for DamageOptions {
+    fn default() -> Self {
+        DamageOptions {
+            growth_radius: GrowthRadius::KernelExtent,
+            crack_speed_fraction: 0.4,
+        }
+    }
+}
+
+/// Largest principal value of a symmetric stress (tension positive), including the
+/// out-of-plane normal stress of plane strain / uniaxial strain.
+pub fn max_principal_stress<const D: usize>(sigma: &Tensor<D>, out_of_plane: f64) -> f64 {
+    let (vals, _) = symmetric_eigen(sigma);
+    vals.iter().cloned().fold(out_of_plane, f64::max)
+}
+
+/// Young's modulus from bulk and shear moduli, E = 9KG/(3K + G).
+#[inline]
+pub fn young_modulus(bulk: f64, shear: f64) -> f64 {
+    if bulk + shear <= 0.0 {
+        0.0
+    } else {
+        9.0 * bulk * shear / (3.0 * bulk + shear)
+    }
+}
+
+/// Number of flaws of a node activated at strain `strain` (thresholds sorted).
+#[inline]
+pub fn active_flaws(thresholds: &[f64], strain: f64) -> usize {
+    thresholds.partition_point(|&t| t <= strain)
+}
+
+/// Advances a node's damage over `dt`: returns the new D.
+#[inline]
+pub fn grow(
+    damage: f64,
+    n_active: usize,
+    n_total: usize,
+    crack_speed: f64,
+    radius: f64,
+    dt: f64,
+) -> f64 {
+    if n_active == 0 || n_total == 0 || radius <= 0.0 {
+        return damage;
+    }
+    let cap = (n_active as f64 / n_total as f64).cbrt();
+    let root = damage.cbrt();
+    if root >= cap {
+        return damage;
+    }
+    let grown = (root + dt * n_active as f64 * crack_speed / radius).min(cap);
+    grown.powi(3).clamp(damage, 1.0)
+}
+
+/// The damage state of a scene: flaws per node.
+#[derive(Clone, Debug)]
+pub struct DamageModel {
+    pub options: DamageOptions,
+    pub flaws: Flaws,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn damage_grows_at_the_crack_speed_and_stops_at_the_active_fraction() {
+        // One active flaw of four: D^(1/3) grows at c_g/R_s until (1/4)^(1/3).
+        let (cg, rs) = (2000.0, 0.004);
+        let d = grow(0.0, 1, 4, cg, rs, 1e-7);
+        assert!((d.cbrt() - 1e-7 * cg / rs).abs() < 1e-12);
+        let mut d = 0.0;
+        for _ in 0..1000 {
+            d = grow(d, 1, 4, cg, rs, 1e-7);
+        }
+        assert!((d - 0.25).abs() < 1e-12, "{d}");
+        // All flaws active: full damage, never above 1, never decreasing.
+        let full = grow(0.9, 4, 4, cg, rs, 1.0);
+        assert_eq!(full, 1.0);
+        assert_eq!(
+            grow(0.5, 1, 4, cg, rs, 1e-7),
+            0.5,
+            "capped nodes keep their damage"
+        );
+    }
+
+    #[test]
+    fn activation_counts_thresholds_at_or_below_the_strain() {
+        let t = [1e-4, 2e-4, 5e-4];
+        assert_eq!(active_flaws(&t, 0.0), 0);
+        assert_eq!(active_flaws(&t, 2e-4), 2);
+        assert_eq!(active_flaws(&t, 1.0), 3);
+    }
+
+    #[test]
+    fn young_modulus_of_steel() {
+        // K = ρ0 C0² = 7900·4570², G = 77 GPa: E ≈ 196 GPa.
+        let e = young_modulus(7900.0 * 4570.0 * 4570.0, 77e9);
+        assert!((e / 1e9 - 196.0).abs() < 2.0, "{e}");
+    }
+
+    #[test]
+    fn principal_tension_includes_the_out_of_plane_stress() {
+        let s = Tensor::<2>::new(-1.0, 0.0, 0.0, -2.0);
+        assert_eq!(max_principal_stress(&s, 0.5), 0.5);
+        assert_eq!(
+            max_principal_stress(&Tensor::<2>::new(3.0, 0.0, 0.0, 1.0), 0.0),
+            3.0
+        );
+    }
+}
