@@ -4,4 +4,5 @@
 
 mod bad_input;
 mod common;
+mod damage;
 mod verification;

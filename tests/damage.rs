@@ -1,0 +1,91 @@
+//! Tensile damage (issue 3): the Weibull flaw statistics of the seeded rod and the
+//! determinism of its fragments. The Grady-Kipp fragment gates are not here yet:
+//! the rod's fracture is not yet calibrated (see the issue note).
+
+use crate::common::{case_file, scratch};
+use crate::verification::run_quick;
+use shatter::runner::{RunOptions, run_case};
+use shatter_cases::load_case;
+
+/// Benz-Asphaug seeding at 100x25: the count law holds to rounding, the flaws-per-node
+/// histogram matches random assignment stopped at full coverage (χ² p > 0.01), and the
+/// total is the coupon-collector N·H_N within 10 %; for the rod's k, m and another pair.
+#[test]
+fn benz_asphaug_flaws_follow_the_weibull_law() {
+    for (k, m, tag) in [("8.8e10", "2.63", "rod"), ("3.0e12", "5.0", "other")] {
+        let (dir, _) = run_quick(
+            "tensile_rod",
+            &format!("weibull-{tag}"),
+            &[
+                "time.end=1e-7",
+                &format!("damage.weibull_k={k}"),
+                &format!("damage.weibull_m={m}"),
+            ],
+        );
+        let (deviation, p, total, coupon) =
+            shatter_validation::acceptance::flaw_statistics(&dir).unwrap();
+        assert!(
+            deviation <= 1.0,
+            "{tag}: count law off by {deviation} flaws"
+        );
+        assert!(p > 0.01, "{tag}: flaws per node χ² p = {p}");
+        assert!(
+            (total / coupon - 1.0).abs() < 0.1,
+            "{tag}: {total} flaws against N·H_N = {coupon}"
+        );
+    }
+}
+
+/// Node-local seeding: each node's thresholds are draws from the truncated power law
+/// on [0, ε_max]; the KS p-value exceeds 0.01 for two (k, m) pairs.
+#[test]
+fn node_local_flaws_pass_kolmogorov_smirnov() {
+    for (k, m, tag) in [(8.8e10, 2.63, "rod"), (3.0e12, 5.0, "other")] {
+        let (dir, _) = run_quick(
+            "tensile_rod",
+            &format!("nodelocal-{tag}"),
+            &[
+                "time.end=1e-7",
+                "damage.seeding=\"node_local\"",
+                &format!("damage.weibull_k={k}"),
+                &format!("damage.weibull_m={m}"),
+            ],
+        );
+        let flaws = shatter_validation::read_time_series_csv(dir.join("flaws.csv")).unwrap();
+        let thresholds = flaws.column("threshold").unwrap();
+        let summary = shatter_validation::read_summary(&dir).unwrap();
+        // Equal lattice volumes: every node has the same ε_max = (n_f/(k V_i))^(1/m).
+        let volume = summary.extra["flaw_volume"].as_f64().unwrap() / summary.n_particles as f64;
+        let eps_max = (10.0 / (k * volume)).powf(1.0 / m);
+        let (_, p) = shatter_validation::ks_test_power_law(thresholds, eps_max, m);
+        assert!(p > 0.01, "{tag}: KS p = {p}");
+    }
+}
+
+/// Same seed, 1 and 2 threads: identical fragment list (bit for bit).
+#[test]
+fn rod_fragments_are_identical_at_one_and_two_threads() {
+    let loaded = load_case(
+        &case_file("tensile_rod"),
+        Some("quick"),
+        &["time.end=6e-5".into(), "loading.v0=100".into()],
+    )
+    .unwrap();
+    let mut lists = Vec::new();
+    for threads in [1, 2] {
+        let dir = scratch(&format!("rod-fragments-{threads}"));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| run_case(&loaded, &dir, &RunOptions::default()))
+            .unwrap();
+        let summary = shatter_validation::read_summary(&dir).unwrap();
+        let file = summary.extra["fragments"].as_str().unwrap().to_string();
+        lists.push(std::fs::read(dir.join(file)).unwrap());
+    }
+    assert!(
+        lists[0] == lists[1],
+        "fragment lists differ between 1 and 2 threads"
+    );
+}
