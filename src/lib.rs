@@ -4,5 +4,7 @@
 
 pub mod analysis;
 pub mod io;
+pub mod ladder;
+pub mod report;
 pub mod runner;
 pub mod suite;

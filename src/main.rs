@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use shatter::analysis::check_run;
+use shatter::report::write_report;
 use shatter::runner::{RunOptions, run_case};
 use shatter::suite::{catalogue, format_table, load_catalogue, resolve_case_path, run_suite};
 use shatter_cases::load_case;
@@ -42,6 +43,15 @@ enum Command {
     },
     /// List the case catalogue.
     List,
+    /// Write an HTML report (index.html, PNGs beside it) of recorded runs.
+    Report {
+        /// Run directories (each with a summary.json), e.g. out/sod out/piston.
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// Output directory for index.html and its images.
+        #[arg(long, default_value = "out/report")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -58,6 +68,29 @@ fn main() -> ExitCode {
     }
     match cli.command {
         None => quick_suite(),
+        Some(Command::Report { runs, out }) => match write_report(&runs, &out) {
+            Ok(r) => {
+                println!(
+                    "report: {} ({} checks passed, {} failed, {} figures)",
+                    r.index.display(),
+                    r.passed,
+                    r.failed,
+                    r.images.len()
+                );
+                for s in &r.skipped {
+                    println!("  note: {s}");
+                }
+                if r.failed == 0 {
+                    ExitCode::SUCCESS
+                } else {
+                    ExitCode::FAILURE
+                }
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
         Some(Command::List) => {
             for path in catalogue() {
                 match load_case(&path, None, &[]) {
@@ -155,7 +188,24 @@ fn quick_suite() -> ExitCode {
         "quick suite: {passed} passed, {failed} failed ({})",
         out.display()
     );
-    if failed == 0 {
+    let dirs: Vec<PathBuf> = entries.iter().map(|e| e.dir.clone()).collect();
+    let report_ok = match write_report(&dirs, &PathBuf::from("out/report")) {
+        Ok(r) => {
+            println!(
+                "report: {} ({} checks passed, {} failed, {} figures)",
+                r.index.display(),
+                r.passed,
+                r.failed,
+                r.images.len()
+            );
+            true
+        }
+        Err(e) => {
+            eprintln!("error: report not written: {e}");
+            false
+        }
+    };
+    if failed == 0 && report_ok {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE

@@ -5,4 +5,5 @@
 mod bad_input;
 mod common;
 mod damage;
+mod report;
 mod verification;

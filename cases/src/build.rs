@@ -395,6 +395,10 @@ fn damage_options(spec: &CaseSpec) -> solver::damage::DamageOptions {
         .as_ref()
         .expect("validated: tensile_damage needs [damage]");
     solver::damage::DamageOptions {
+        failure_strain: match d.failure_strain {
+            FailureStrainName::Stress => solver::damage::FailureStrain::Stress,
+            FailureStrainName::PseudoPlastic => solver::damage::FailureStrain::PseudoPlastic,
+        },
         growth_radius: match d.growth_radius {
             GrowthRadiusName::KernelExtent => solver::damage::GrowthRadius::KernelExtent,
             GrowthRadiusName::SmoothingLength => solver::damage::GrowthRadius::SmoothingLength,

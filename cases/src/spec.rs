@@ -365,6 +365,17 @@ pub struct LadderSpec {
     pub keys: Vec<String>,
     pub quick: Vec<Vec<toml::Value>>,
     pub full: Vec<Vec<toml::Value>>,
+    /// A second parameter every rung is run at (e.g. the rod's two speeds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSpec>,
+}
+
+/// Values of one key that a ladder repeats each rung for.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    pub key: String,
+    pub values: Vec<toml::Value>,
 }
 
 /// What a run records beside the snapshots and the energy history.
@@ -396,6 +407,16 @@ pub enum SeedingName {
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
+pub enum FailureStrainName {
+    /// σ_t/E (Benz & Asphaug).
+    #[default]
+    Stress,
+    /// σ_t/E plus the plastic strain while in tension (Spheral's pseudo-plastic strain).
+    PseudoPlastic,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
 pub enum GrowthRadiusName {
     /// R_s = kernel extent · h (2h for the cubic spline; Spheral).
     #[default]
@@ -422,6 +443,8 @@ pub struct DamageSpec {
     /// default the node spacing, so each node is a cube as in 3-D.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thickness: Option<f64>,
+    #[serde(default)]
+    pub failure_strain: FailureStrainName,
     #[serde(default)]
     pub growth_radius: GrowthRadiusName,
     #[serde(default = "default_crack_speed")]

@@ -240,6 +240,7 @@ fn main() -> Result<(), ReportError> {
                     reference: 2.0,
                     tolerance: 0.2,
                     passed: true,
+                    note: String::new(),
                 },
                 CheckRow {
                     case: "plate".into(),
@@ -248,6 +249,7 @@ fn main() -> Result<(), ReportError> {
                     reference: 2.0e-3,
                     tolerance: 0.05,
                     passed: false,
+                    note: String::new(),
                 },
             ],
         )

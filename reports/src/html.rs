@@ -11,6 +11,7 @@
 //!     .check_table("Checks", &[CheckRow {
 //!         case: "bar".into(), name: "wave speed (m/s)".into(),
 //!         value: 5120.3, reference: 5100.0, tolerance: 0.02, passed: true,
+//!         note: "relative tolerance".into(),
 //!     }])
 //!     .image("Velocity at t = 20 µs", "bar_velocity.png");
 //! let html = r.to_html();
@@ -42,6 +43,10 @@ pub struct CheckRow {
     pub tolerance: f64,
     /// Verdict.
     pub passed: bool,
+    /// Remark shown in the table (source of the reference, units, meaning of
+    /// the tolerance); may be empty.
+    #[serde(default)]
+    pub note: String,
 }
 
 #[derive(Debug, Clone)]
@@ -104,6 +109,7 @@ td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
 tr.pass td{background:#f0f9f0}
 tr.fail td{background:#fdeeee}
 td.verdict{font-weight:700;text-align:center}
+td.note{font-size:.85rem;color:#333;max-width:34ch}
 tr.pass td.verdict{color:#1b6e20}
 tr.fail td.verdict{color:#fff;background:#c62828}
 .summary{display:inline-block;margin:.3rem 0 .6rem;padding:.35rem .8rem;border-radius:4px;font-weight:600}
@@ -316,7 +322,7 @@ impl Report {
                         "<table class=\"checks\">\n<thead><tr><th scope=\"col\">Case</th>\
                          <th scope=\"col\">Check</th><th scope=\"col\">Value</th>\
                          <th scope=\"col\">Reference</th><th scope=\"col\">Tolerance</th>\
-                         <th scope=\"col\">Result</th></tr></thead>\n<tbody>\n",
+                         <th scope=\"col\">Result</th><th scope=\"col\">Note</th></tr></thead>\n<tbody>\n",
                     );
                     for r in rows {
                         let (class, verdict) = if r.passed {
@@ -328,12 +334,13 @@ impl Report {
                             h,
                             "<tr class=\"{class}\"><td>{}</td><td>{}</td><td class=\"num\">{}</td>\
                              <td class=\"num\">{}</td><td class=\"num\">{}</td>\
-                             <td class=\"verdict\">{verdict}</td></tr>",
+                             <td class=\"verdict\">{verdict}</td><td class=\"note\">{}</td></tr>",
                             e(&r.case),
                             e(&r.name),
                             e(&fmt_sig(r.value, 4)),
                             e(&fmt_sig(r.reference, 4)),
                             e(&fmt_sig(r.tolerance, 4)),
+                            e(&r.note),
                         );
                     }
                     h.push_str("</tbody>\n</table>\n");
@@ -427,6 +434,7 @@ mod tests {
                 reference: 1.0,
                 tolerance: 0.1,
                 passed: false,
+                note: String::new(),
             }],
         );
         let html = r.to_html();

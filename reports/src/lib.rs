@@ -30,7 +30,33 @@ pub use charts::{
 };
 pub use field_map::{Colormap, FieldMap, LengthUnit, render_field_map};
 pub use format::fmt_sig;
-pub use html::{CheckRow, Report};
+pub use html::{CheckRow, Report, escape};
+
+/// What a written PNG holds: its size and how much of it is not background.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PngStats {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Pixels whose colour differs from the top-left pixel (the background).
+    pub non_background: u64,
+}
+
+/// Decodes the PNG at `path` and counts its non-background pixels, so a test can
+/// tell a drawn figure from a blank or truncated file without golden images.
+pub fn png_stats(path: impl AsRef<Path>) -> Result<PngStats, ReportError> {
+    let path = path.as_ref();
+    let img = image::open(path)
+        .map_err(|e| ReportError::invalid(path, format!("not a readable PNG: {e}")))?
+        .to_rgb8();
+    let background = *img.get_pixel(0, 0);
+    Ok(PngStats {
+        width: img.width(),
+        height: img.height(),
+        non_background: img.pixels().filter(|p| **p != background).count() as u64,
+    })
+}
 
 /// Default figure size in pixels (width, height).
 pub const DEFAULT_SIZE: (u32, u32) = (1000, 800);

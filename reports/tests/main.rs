@@ -272,6 +272,7 @@ fn rows() -> Vec<CheckRow> {
             reference: 5100.0,
             tolerance: 0.01,
             passed: true,
+            note: String::new(),
         },
         CheckRow {
             case: "taylor_bar".into(),
@@ -280,6 +281,7 @@ fn rows() -> Vec<CheckRow> {
             reference: 0.0,
             tolerance: 1e-6,
             passed: false,
+            note: String::new(),
         },
     ]
 }

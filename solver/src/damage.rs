@@ -20,9 +20,21 @@ pub enum GrowthRadius {
     SmoothingLength,
 }
 
+/// The local strain compared with the flaw thresholds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FailureStrain {
+    /// ε = σ_t/E, the largest principal tensile stress over Young's modulus (Benz &
+    /// Asphaug 1994): a ductile metal at yield never strains past Y/E this way.
+    Stress,
+    /// ε = σ_t/E + ε_p while σ_t > 0: the elastic strain plus the plastic strain, so a
+    /// yielding metal keeps straining towards its flaws (Spheral's pseudo-plastic strain).
+    PseudoPlastic,
+}
+
 /// Options of the damage package.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DamageOptions {
+    pub failure_strain: FailureStrain,
     pub growth_radius: GrowthRadius,
     /// c_g / c_l (0.4: Grady & Kipp).
     pub crack_speed_fraction: f64,
@@ -31,6 +43,7 @@ pub struct DamageOptions {
 impl Default for DamageOptions {
     fn default() -> Self {
         DamageOptions {
+            failure_strain: FailureStrain::Stress,
             growth_radius: GrowthRadius::KernelExtent,
             crack_speed_fraction: 0.4,
         }

@@ -510,7 +510,12 @@ impl<const D: usize> Simulation<D> {
             } else {
                 f64::NEG_INFINITY
             };
-            let strain = crate::damage::max_principal_stress(&sigma, out_of_plane) / young;
+            let tension = crate::damage::max_principal_stress(&sigma, out_of_plane);
+            let strain = match options.failure_strain {
+                crate::damage::FailureStrain::Stress => tension / young,
+                crate::damage::FailureStrain::PseudoPlastic if tension > 0.0 => tension / young + plastic[i],
+                crate::damage::FailureStrain::PseudoPlastic => tension / young,
+            };
             let thresholds = flaws.of(id[i] as usize);
             let n_active = crate::damage::active_flaws(thresholds, strain);
             let c_l = ((bulk + 4.0 / 3.0 * g) / rho).sqrt();

@@ -498,3 +498,68 @@ fn tensile_rod(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptanc
             .with_note("against N·H_N"),
     ])
 }
+
+/// The exact Riemann solution the Sod check compares with, at the time of the run's
+/// last snapshot: `(t, states at xs)`. Built from the record exactly as the L1 check
+/// builds it (bodies 0 and 1 as the left and right states, body 0's γ, the
+/// `validation.diaphragm` position).
+pub fn sod_reference_profile(
+    run_dir: &Path,
+    xs: &[f64],
+) -> Result<(f64, Vec<GasState>), AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    let validation = rec.spec("/validation")?.clone();
+    let gamma = rec
+        .material_of_body(0)?
+        .pointer("/eos/gamma")
+        .and_then(Value::as_f64)
+        .ok_or_else(|| rec.missing("an ideal-gas γ for body 0"))?;
+    let state = |b: usize| -> Result<GasState, AcceptanceError> {
+        Ok(GasState::new(
+            rec.spec_f64(&format!("/bodies/{b}/density"))?,
+            0.0,
+            rec.spec_f64(&format!("/bodies/{b}/pressure"))?,
+        ))
+    };
+    let (left, right) = (state(0)?, state(1)?);
+    let x0 = num(&validation, "diaphragm").ok_or_else(|| rec.missing("validation.diaphragm"))?;
+    let t = rec
+        .summary
+        .snapshots
+        .last()
+        .ok_or_else(|| rec.missing("snapshots"))?
+        .time;
+    Ok((
+        t,
+        xs.iter()
+            .map(|&x| sample(left, right, gamma, x0, t, x))
+            .collect(),
+    ))
+}
+
+/// The Rankine-Hugoniot piston solution the front checks compare with, at the time
+/// of the run's last snapshot: `(t, solution)`; sample it with
+/// [`crate::PistonSolution::sample`].
+pub fn piston_reference(
+    run_dir: &Path,
+) -> Result<(f64, crate::piston::PistonSolution), AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    let validation = rec.spec("/validation")?.clone();
+    let problem = piston_problem(&rec, &validation)?;
+    let solution = problem
+        .solve()
+        .map_err(|e| rec.missing(format!("a Rankine-Hugoniot solution: {e:?}")))?;
+    let t = rec
+        .summary
+        .snapshots
+        .last()
+        .ok_or_else(|| rec.missing("snapshots"))?
+        .time;
+    Ok((t, solution))
+}

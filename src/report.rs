@@ -1,0 +1,1332 @@
+//! `shatter report`: one self-contained HTML page of recorded runs.
+//!
+//! [`write_report`] reads each run directory (summary.json, snapshots, history.csv,
+//! fragments and flaws files), draws the plots the record supports as PNGs beside
+//! `index.html`, and writes the page: every check of every run with its value,
+//! reference, tolerance and note; a table of cost and outcome per run; the plots;
+//! and the provenance (commit, date, machine, threads, case files). Plots are chosen
+//! from what the record holds, so a record without e.g. damage simply has no damage
+//! maps. Nothing is recomputed from the solver: only the validation crate's
+//! references, from the record, as the acceptance checks build them.
+
+use crate::runner::git_commit;
+use serde_json::Value;
+use shatter_reports::{
+    ChartSpec, CheckRow, Colormap, FieldMap, LegendPosition, LengthUnit, Report, ReportError,
+    Scale, Series, SeriesStyle, fmt_sig, histogram_with_expectation, line_chart,
+    loglog_cumulative_mass, render_field_map,
+};
+use shatter_validation::acceptance::{
+    analyse, piston_reference, rod_fragments, sod_reference_profile,
+};
+use shatter_validation::{Check, RunSummary, Snapshot, read_snapshot, read_summary};
+use std::path::{Path, PathBuf};
+
+/// Why no page could be written (a plot that cannot be drawn only adds a note).
+#[derive(Debug, thiserror::Error)]
+pub enum ReportBuildError {
+    #[error("no run directories given")]
+    NoRuns,
+    #[error(transparent)]
+    Write(#[from] ReportError),
+}
+
+/// What [`write_report`] wrote.
+#[derive(Debug, Clone)]
+pub struct ReportOutcome {
+    /// The page.
+    pub index: PathBuf,
+    /// Every PNG linked from the page, in page order.
+    pub images: Vec<Figure>,
+    /// Checks that passed, over all runs.
+    pub passed: usize,
+    /// Checks that failed, over all runs (an unreadable run counts as one failure).
+    pub failed: usize,
+    /// Plots that were not drawn, with the reason (also stated on the page).
+    pub skipped: Vec<String>,
+}
+
+/// One PNG of the page.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Path inside the output folder.
+    pub path: PathBuf,
+    /// Size it was drawn at (width, height) in pixels.
+    pub size: (u32, u32),
+}
+
+/// One run as the report sees it.
+struct Run {
+    dir: PathBuf,
+    label: String,
+    summary: Option<RunSummary>,
+    checks: Vec<Check>,
+    error: Option<String>,
+}
+
+/// The checks of a run: those its summary recorded or, for a record never checked,
+/// the acceptance checks computed now (not written back).
+fn load_run(dir: &Path) -> (Option<RunSummary>, Vec<Check>, Option<String>) {
+    let summary = match read_summary(dir) {
+        Ok(s) => s,
+        Err(e) => return (None, Vec::new(), Some(e.to_string())),
+    };
+    if !summary.checks.is_empty() {
+        let checks = summary.checks.clone();
+        return (Some(summary), checks, None);
+    }
+    match analyse(dir) {
+        Ok(c) => (Some(summary), c, None),
+        Err(e) => (Some(summary), Vec::new(), Some(e.to_string())),
+    }
+}
+
+/// Writes `out/index.html` and its PNGs for the runs recorded in `run_dirs`.
+pub fn write_report(run_dirs: &[PathBuf], out: &Path) -> Result<ReportOutcome, ReportBuildError> {
+    if run_dirs.is_empty() {
+        return Err(ReportBuildError::NoRuns);
+    }
+    std::fs::create_dir_all(out).map_err(|e| ReportError::Io {
+        path: out.to_path_buf(),
+        source: e,
+    })?;
+    let mut runs: Vec<Run> = Vec::new();
+    for dir in run_dirs {
+        let (summary, checks, error) = load_run(dir);
+        let base = summary.as_ref().map_or_else(
+            || {
+                dir.file_name()
+                    .map_or("run".to_string(), |n| n.to_string_lossy().to_string())
+            },
+            |s| s.case.clone(),
+        );
+        let base = sanitize(&base);
+        let mut label = base.clone();
+        let mut k = 2;
+        while runs.iter().any(|r| r.label == label) {
+            label = format!("{base}-{k}");
+            k += 1;
+        }
+        runs.push(Run {
+            dir: dir.clone(),
+            label,
+            summary,
+            checks,
+            error,
+        });
+    }
+
+    let mut rows: Vec<CheckRow> = Vec::new();
+    for r in &runs {
+        if let Some(e) = &r.error {
+            rows.push(CheckRow {
+                case: r.label.clone(),
+                name: "run.record_readable".into(),
+                value: f64::NAN,
+                reference: 1.0,
+                tolerance: 0.0,
+                passed: false,
+                note: e.clone(),
+            });
+        }
+        for c in &r.checks {
+            rows.push(CheckRow {
+                case: r.label.clone(),
+                name: c.name.clone(),
+                value: c.value,
+                reference: c.reference,
+                tolerance: c.tolerance,
+                passed: c.passed,
+                note: c.note.clone(),
+            });
+        }
+    }
+    let passed = rows.iter().filter(|r| r.passed).count();
+    let failed = rows.len() - passed;
+
+    let mut page = Report::new("shatter: verification and validation report");
+    provenance(&mut page, &runs);
+
+    page.section("Checks");
+    page.text(
+        "Every acceptance check of every run, computed from the run's record against the \
+         reference named in its note. Conventions: a check with a non-zero tolerance passes \
+         when |value − reference| is within it (relative to |reference| for positions, \
+         periods and fragment lengths, absolute for counts; see each note); a check with \
+         tolerance 0 is a bound and its reference column holds the bound (≤ for errors, \
+         ≥ for p-values and spacings). SI units unless the note says otherwise.",
+    );
+    page.check_table("All checks", &rows);
+    page.table(
+        "Cost and outcome of each run",
+        &[
+            "run",
+            "dim",
+            "particles",
+            "steps",
+            "wall time (s)",
+            "particle-steps/s",
+            "per core",
+            "threads",
+            "|energy error|",
+            "outcome",
+        ],
+        &runs.iter().map(run_row).collect::<Vec<_>>(),
+    );
+
+    let mut ctx = Ctx {
+        out: out.to_path_buf(),
+        images: Vec::new(),
+        skipped: Vec::new(),
+    };
+    for run in &runs {
+        run_section(&mut page, &mut ctx, run);
+    }
+    let index = out.join("index.html");
+    page.write(&index)?;
+    Ok(ReportOutcome {
+        index,
+        images: ctx.images,
+        passed,
+        failed,
+        skipped: ctx.skipped,
+    })
+}
+
+fn sanitize(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+fn extra_f64(s: &RunSummary, key: &str) -> Option<f64> {
+    s.extra.get(key).and_then(Value::as_f64)
+}
+
+fn extra_str<'a>(s: &'a RunSummary, key: &str) -> Option<&'a str> {
+    s.extra.get(key).and_then(Value::as_str)
+}
+
+fn spec_ptr<'a>(s: &'a RunSummary, pointer: &str) -> Option<&'a Value> {
+    s.extra.get("case_spec").and_then(|c| c.pointer(pointer))
+}
+
+fn energy_error(s: &RunSummary) -> Option<f64> {
+    s.extra
+        .get("energy")
+        .and_then(|e| e.get("relative_error"))
+        .and_then(Value::as_f64)
+}
+
+fn run_row(r: &Run) -> Vec<String> {
+    let Some(s) = &r.summary else {
+        let mut row = vec![r.label.clone()];
+        row.extend(std::iter::repeat_n("–".to_string(), 8));
+        row.push(format!("unreadable: {}", r.error.clone().unwrap_or_default()));
+        return row;
+    };
+    let per_core = extra_f64(s, "particle_steps_per_second_per_core")
+        .unwrap_or(s.particle_steps_per_second / s.threads.max(1) as f64);
+    let outcome = match extra_str(s, "outcome") {
+        Some("failed") => format!(
+            "failed: {}",
+            extra_str(s, "error").unwrap_or("stopped by the stability monitor")
+        ),
+        Some(o) => o.to_string(),
+        None => "unknown".into(),
+    };
+    vec![
+        r.label.clone(),
+        format!("{}", s.dimension),
+        format!("{}", s.n_particles),
+        format!("{}", s.steps),
+        fmt_sig(s.wall_seconds, 3),
+        fmt_sig(s.particle_steps_per_second, 3),
+        fmt_sig(per_core, 3),
+        format!("{}", s.threads),
+        energy_error(s).map_or("–".into(), |e| fmt_sig(e.abs(), 2)),
+        outcome,
+    ]
+}
+
+// ---------------------------------------------------------------- provenance
+
+fn provenance(page: &mut Report, runs: &[Run]) {
+    page.provenance(
+        "report code commit",
+        git_commit().unwrap_or_else(|| "unknown (not a git checkout)".into()),
+    );
+    let mut commits: Vec<String> = runs
+        .iter()
+        .filter_map(|r| r.summary.as_ref())
+        .map(|s| s.git_commit.clone().unwrap_or_else(|| "unknown".into()))
+        .collect();
+    commits.dedup();
+    let run_commits = if commits.len() <= 1 {
+        commits
+            .first()
+            .map_or("–".to_string(), |c| format!("{c} (all runs)"))
+    } else {
+        runs.iter()
+            .filter_map(|r| {
+                r.summary.as_ref().map(|s| {
+                    format!(
+                        "{}: {}",
+                        r.label,
+                        s.git_commit.as_deref().unwrap_or("unknown")
+                    )
+                })
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    page.provenance("commit of the runs", run_commits);
+    page.provenance("date (report written)", utc_now());
+    page.provenance("machine", uname());
+    page.provenance("processor", cpu());
+    let threads: Vec<String> = runs
+        .iter()
+        .filter_map(|r| {
+            r.summary
+                .as_ref()
+                .map(|s| format!("{}: {}", r.label, s.threads))
+        })
+        .collect();
+    page.provenance("worker threads per run", threads.join("; "));
+    let cases: Vec<String> = runs
+        .iter()
+        .filter_map(|r| {
+            r.summary.as_ref().map(|s| {
+                format!(
+                    "{}: {} (as run: {})",
+                    r.label,
+                    extra_str(s, "case_file").unwrap_or("unknown"),
+                    r.dir.join("case.toml").display()
+                )
+            })
+        })
+        .collect();
+    page.provenance("case files", cases.join("; "));
+    page.provenance(
+        "run directories",
+        runs.iter()
+            .map(|r| r.dir.display().to_string())
+            .collect::<Vec<_>>()
+            .join("; "),
+    );
+    page.provenance(
+        "command",
+        std::env::args().collect::<Vec<_>>().join(" ").to_string(),
+    );
+}
+
+fn read_trim(p: &str) -> Option<String> {
+    std::fs::read_to_string(p)
+        .ok()
+        .map(|s| s.trim().to_string())
+}
+
+/// `uname -a`-like: kernel name, host, release, version, machine.
+pub fn uname() -> String {
+    let parts = [
+        read_trim("/proc/sys/kernel/ostype").unwrap_or_else(|| std::env::consts::OS.into()),
+        read_trim("/proc/sys/kernel/hostname").unwrap_or_default(),
+        read_trim("/proc/sys/kernel/osrelease").unwrap_or_default(),
+        read_trim("/proc/sys/kernel/version").unwrap_or_default(),
+        std::env::consts::ARCH.to_string(),
+    ];
+    parts
+        .iter()
+        .filter(|p| !p.is_empty())
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Processor model (from /proc/cpuinfo) and core count.
+pub fn cpu() -> String {
+    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let model = info
+        .lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split_once(':'))
+        .map(|(_, m)| m.trim().to_string())
+        .unwrap_or_else(|| "unknown model".into());
+    let listed = info.lines().filter(|l| l.starts_with("processor")).count();
+    let available = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let cores = if listed > 0 { listed } else { available };
+    format!("{model}, {cores} logical cores ({available} available to this process)")
+}
+
+/// The current UTC date and time, ISO 8601.
+pub fn utc_now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs()) as i64;
+    let (days, rem) = (secs.div_euclid(86400), secs.rem_euclid(86400));
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let z = days + 719468;
+    let era = z.div_euclid(146097);
+    let doe = z - era * 146097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+// ---------------------------------------------------------------- units
+
+/// Unit of time for a run ending at `t_end`: (symbol, factor from seconds).
+fn time_unit(t_end: f64) -> (&'static str, f64) {
+    if t_end <= 2e-3 {
+        ("µs", 1e6)
+    } else if t_end <= 2.0 {
+        ("ms", 1e3)
+    } else {
+        ("s", 1.0)
+    }
+}
+
+/// Unit of length for a body of largest extent `extent` (m).
+fn length_unit(extent: f64) -> LengthUnit {
+    if extent < 0.05 {
+        LengthUnit::Millimetre
+    } else if extent < 0.5 {
+        LengthUnit::Centimetre
+    } else {
+        LengthUnit::Metre
+    }
+}
+
+/// Unit of a stress or pressure of magnitude up to `max_abs` (Pa).
+fn stress_unit(max_abs: f64) -> (&'static str, f64) {
+    if max_abs >= 1e9 {
+        ("GPa", 1e-9)
+    } else if max_abs >= 1e6 {
+        ("MPa", 1e-6)
+    } else if max_abs >= 1e3 {
+        ("kPa", 1e-3)
+    } else {
+        ("Pa", 1.0)
+    }
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter()
+        .filter(|x| x.is_finite())
+        .fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+fn range(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        })
+}
+
+fn is_constant(v: &[f64]) -> bool {
+    let (a, b) = range(v);
+    !(b - a > 1e-12 * a.abs().max(b.abs()).max(f64::MIN_POSITIVE))
+}
+
+fn scaled(v: &[f64], k: f64) -> Vec<f64> {
+    v.iter().map(|x| x * k).collect()
+}
+
+fn fmt_time(t: f64, unit: (&str, f64)) -> String {
+    format!("t = {} {}", fmt_sig(t * unit.1, 4), unit.0)
+}
+
+// ---------------------------------------------------------------- sections
+
+struct Ctx {
+    out: PathBuf,
+    images: Vec<Figure>,
+    skipped: Vec<String>,
+}
+
+impl Ctx {
+    /// Adds the figure drawn by `draw` into `file`, or a note saying why it is missing.
+    fn figure(
+        &mut self,
+        page: &mut Report,
+        size: (u32, u32),
+        file: String,
+        caption: String,
+        draw: impl FnOnce(&Path) -> Result<(), ReportError>,
+    ) {
+        let path = self.out.join(&file);
+        match draw(&path) {
+            Ok(()) => {
+                page.image(caption, file);
+                self.images.push(Figure { path, size });
+            }
+            Err(e) => {
+                let msg = format!("{file} not drawn: {e}");
+                page.text(format!("(Figure not drawn: {e}.)"));
+                self.skipped.push(msg);
+            }
+        }
+    }
+
+    fn note_skip(&mut self, page: &mut Report, text: String) {
+        page.text(text.clone());
+        self.skipped.push(text);
+    }
+}
+
+fn run_section(page: &mut Report, ctx: &mut Ctx, run: &Run) {
+    page.section(format!("Run {}", run.label));
+    let Some(s) = &run.summary else {
+        page.text(format!(
+            "{}: no readable record ({}).",
+            run.dir.display(),
+            run.error.clone().unwrap_or_default()
+        ));
+        return;
+    };
+    if let Some(d) = spec_ptr(s, "/case/description").and_then(Value::as_str) {
+        let verifies = spec_ptr(s, "/case/verifies")
+            .and_then(Value::as_str)
+            .unwrap_or("");
+        page.text(format!("{d}. Verifies: {verifies}."));
+    }
+    if let Some(e) = &run.error {
+        page.text(format!("The checks could not be computed: {e}."));
+    }
+    page.table("Parameters", &["quantity", "value"], &parameter_rows(run, s));
+
+    let t_end = extra_f64(s, "end_time")
+        .or_else(|| spec_ptr(s, "/time/end").and_then(Value::as_f64))
+        .unwrap_or(1.0);
+    let tu = time_unit(t_end);
+    let last = s.snapshots.last().cloned();
+    match &last {
+        Some(snap_ref) => match read_snapshot(run.dir.join(&snap_ref.file)) {
+            Ok(snap) => {
+                if s.dimension == 1 {
+                    profiles_1d(page, ctx, run, s, &snap, snap_ref.time, tu);
+                } else {
+                    field_maps_2d(page, ctx, run, s, &snap, snap_ref.time, tu);
+                }
+            }
+            Err(e) => ctx.note_skip(page, format!("Snapshot {} unreadable: {e}", snap_ref.file)),
+        },
+        None => ctx.note_skip(page, format!("{}: the record has no snapshot.", run.label)),
+    }
+    histories(page, ctx, run, s, tu);
+    fragments(page, ctx, run, s, tu);
+    flaws(page, ctx, run, s);
+}
+
+fn parameter_rows(run: &Run, s: &RunSummary) -> Vec<Vec<String>> {
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    let mut put = |k: &str, v: String| rows.push(vec![k.to_string(), v]);
+    put("case", s.case.clone());
+    put("dimension", format!("{}-D", s.dimension));
+    put("particles", s.n_particles.to_string());
+    if let Some(dx) = extra_f64(s, "spacing") {
+        put("particle spacing Δx (m)", fmt_sig(dx, 4));
+    }
+    if let Some(h) = spec_ptr(s, "/numerics/h_over_spacing").and_then(Value::as_f64) {
+        put("h / Δx", fmt_sig(h, 3));
+    }
+    if let Some(n) = extra_f64(s, "mean_neighbours") {
+        put("mean neighbours", fmt_sig(n, 3));
+    }
+    if let Some(t) = extra_f64(s, "end_time") {
+        put("end time (s)", fmt_sig(t, 4));
+    }
+    if let Some(t) = extra_f64(s, "time_reached") {
+        put("time reached (s)", fmt_sig(t, 4));
+    }
+    put("time steps", s.steps.to_string());
+    if let Some(dt) = extra_f64(s, "initial_dt") {
+        put("initial time step (s)", fmt_sig(dt, 3));
+    }
+    if let Some(p) = s.extra.get("packages").and_then(Value::as_array) {
+        put(
+            "physics packages",
+            p.iter()
+                .filter_map(Value::as_str)
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+    }
+    if let Some(m) = s.extra.get("materials").and_then(Value::as_object) {
+        put(
+            "materials",
+            m.iter()
+                .map(|(k, v)| {
+                    let src = v.get("source").and_then(Value::as_str).unwrap_or("");
+                    if src.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{k} ({src})")
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+        );
+    }
+    if let Some(e) = s.extra.get("energy") {
+        let g = |k: &str| e.get(k).and_then(Value::as_f64);
+        if let (Some(e0), Some(e1), Some(w)) =
+            (g("initial_total"), g("final_total"), g("boundary_work"))
+        {
+            let unit = energy_unit(s.dimension);
+            put(
+                &format!("energy E(0), E(end), boundary work ({unit})"),
+                format!("{}, {}, {}", fmt_sig(e0, 6), fmt_sig(e1, 6), fmt_sig(w, 6)),
+            );
+        }
+    }
+    put("wall time (s)", fmt_sig(s.wall_seconds, 3));
+    put(
+        "case file",
+        extra_str(s, "case_file").unwrap_or("unknown").to_string(),
+    );
+    put("record", run.dir.display().to_string());
+    rows
+}
+
+fn energy_unit(dim: u32) -> &'static str {
+    match dim {
+        1 => "J/m²",
+        2 => "J/m",
+        _ => "J",
+    }
+}
+
+fn mass_unit(dim: u32) -> &'static str {
+    match dim {
+        1 => "kg/m²",
+        2 => "kg/m",
+        _ => "kg",
+    }
+}
+
+/// The analytic reference profile of a 1-D run, if its kind has one: for each of
+/// rho, p, vx, sxx the values on `grid` (NaN where the reference has no material).
+struct Reference1d {
+    label: String,
+    /// Part of the domain worth showing (m), when the rest is undisturbed.
+    view: Option<(f64, f64)>,
+    fields: Vec<(&'static str, Vec<f64>)>,
+}
+
+fn reference_1d(run: &Run, s: &RunSummary, grid: &[f64]) -> Option<Result<Reference1d, String>> {
+    let kind = spec_ptr(s, "/validation/kind").and_then(Value::as_str)?;
+    match kind {
+        "sod" => Some(
+            sod_reference_profile(&run.dir, grid)
+                .map(|(_, states)| Reference1d {
+                    label: "exact Riemann solution (Toro 2009)".into(),
+                    view: None,
+                    fields: vec![
+                        ("rho", states.iter().map(|g| g.rho).collect()),
+                        ("p", states.iter().map(|g| g.p).collect()),
+                        ("vx", states.iter().map(|g| g.u).collect()),
+                    ],
+                })
+                .map_err(|e| e.to_string()),
+        ),
+        "piston" => Some(
+            piston_reference(&run.dir)
+                .map(|(t, sol)| {
+                    let states: Vec<_> = grid.iter().map(|&x| sol.sample(x, t)).collect();
+                    let f = |g: fn(&shatter_validation::PistonState) -> f64| {
+                        states
+                            .iter()
+                            .map(|st| st.as_ref().map_or(f64::NAN, g))
+                            .collect::<Vec<f64>>()
+                    };
+                    Reference1d {
+                        label: "Rankine–Hugoniot (elastic precursor + plastic shock)".into(),
+                        // The bar ahead of 1.5 × the precursor position is at rest.
+                        view: Some((
+                            grid[0],
+                            grid[grid.len() - 1].min(1.5 * sol.front_positions(t).0),
+                        )),
+                        fields: vec![
+                            ("rho", f(|s| s.rho)),
+                            ("p", f(|s| s.p)),
+                            ("vx", f(|s| s.u)),
+                            ("sxx", f(|s| s.sxx)),
+                        ],
+                    }
+                })
+                .map_err(|e| e.to_string()),
+        ),
+        _ => None,
+    }
+}
+
+fn profiles_1d(
+    page: &mut Report,
+    ctx: &mut Ctx,
+    run: &Run,
+    s: &RunSummary,
+    snap: &Snapshot,
+    t: f64,
+    tu: (&str, f64),
+) {
+    let Some(x_unsorted) = snap.column("x") else {
+        ctx.note_skip(page, format!("{}: snapshot has no x column.", run.label));
+        return;
+    };
+    // Rows are in particle-id order (bodies one after another); lines need x order.
+    let mut order: Vec<usize> = (0..x_unsorted.len()).collect();
+    order.sort_by(|&a, &b| x_unsorted[a].total_cmp(&x_unsorted[b]));
+    let sorted = |c: &[f64]| order.iter().map(|&i| c[i]).collect::<Vec<f64>>();
+    let x = &sorted(x_unsorted)[..];
+    let (x0, x1) = range(x);
+    let n_grid = 4001;
+    let grid: Vec<f64> = (0..n_grid)
+        .map(|i| x0 + (x1 - x0) * i as f64 / (n_grid - 1) as f64)
+        .collect();
+    let reference = match reference_1d(run, s, &grid) {
+        Some(Ok(r)) => Some(r),
+        Some(Err(e)) => {
+            ctx.note_skip(
+                page,
+                format!("{}: reference profile unavailable: {e}", run.label),
+            );
+            None
+        }
+        None => None,
+    };
+    let view = reference.as_ref().and_then(|r| r.view).unwrap_or((x0, x1));
+    let lu = length_unit(view.1 - view.0);
+    let k = lu.per_metre();
+    let xs = scaled(x, k);
+    let grid_scaled = scaled(&grid, k);
+    page.text(format!(
+        "Profiles at the last snapshot, {} ({} particles){}.",
+        fmt_time(t, tu),
+        x.len(),
+        reference.as_ref().map_or(String::new(), |r| format!(
+            "; dashed: the {}, computed from the record's own case and materials",
+            r.label
+        ))
+    ));
+    let fields: [(&str, &str, &str); 4] = [
+        ("rho", "density", "ρ"),
+        ("p", "pressure", "p"),
+        ("vx", "velocity", "vₓ"),
+        ("sxx", "deviatoric stress", "Sₓₓ"),
+    ];
+    for (col, name, sym) in fields {
+        let Some(v) = snap.column(col).map(sorted) else {
+            continue;
+        };
+        let v = &v[..];
+        let reference_values = reference
+            .as_ref()
+            .and_then(|r| r.fields.iter().find(|(c, _)| *c == col));
+        let (unit, factor) = match col {
+            "rho" => ("kg/m³", 1.0),
+            "vx" => ("m/s", 1.0),
+            _ => stress_unit(
+                max_abs(v).max(reference_values.map_or(0.0, |(_, r)| max_abs(r))),
+            ),
+        };
+        let vs = scaled(v, factor);
+        let rs = reference_values.map(|(_, r)| scaled(r, factor));
+        let mut series = vec![Series::new(
+            format!("SPH, {} particles", x.len()),
+            &xs,
+            &vs,
+            if x.len() <= 400 {
+                SeriesStyle::LineMarkers
+            } else {
+                SeriesStyle::Line
+            },
+        )];
+        if let (Some(r), Some(rv)) = (&reference, &rs) {
+            series.push(Series::new(
+                r.label.clone(),
+                &grid_scaled,
+                rv,
+                SeriesStyle::Dashed,
+            ));
+        }
+        let mut spec = ChartSpec::new(
+            format!("{}: {name} at {}", run.label, fmt_time(t, tu)),
+            format!("position x ({})", lu.symbol()),
+            format!("{name} {sym} ({unit})"),
+        )
+        .size(1000, 620);
+        if let Some(r) = reference.as_ref().and_then(|r| r.view) {
+            spec = spec.x_range(r.0 * k, r.1 * k);
+        }
+        ctx.figure(
+            page,
+            spec.size,
+            format!("{}_profile_{col}.png", run.label),
+            format!(
+                "{}: {name} {sym} against position at {}{}.",
+                run.label,
+                fmt_time(t, tu),
+                if rs.is_some() {
+                    " (solid: SPH; dashed: reference)"
+                } else {
+                    ""
+                }
+            ),
+            |p| line_chart(p, &spec, &series),
+        );
+    }
+}
+
+fn field_maps_2d(
+    page: &mut Report,
+    ctx: &mut Ctx,
+    run: &Run,
+    s: &RunSummary,
+    snap: &Snapshot,
+    t: f64,
+    tu: (&str, f64),
+) {
+    let (Some(x), Some(y)) = (snap.column("x"), snap.column("y")) else {
+        ctx.note_skip(page, format!("{}: snapshot has no x, y columns.", run.label));
+        return;
+    };
+    let (rx, ry) = (range(x), range(y));
+    let (ex, ey) = (rx.1 - rx.0, ry.1 - ry.0);
+    let lu = length_unit(ex.max(ey));
+    // Equal aspect: size the figure to the body so the map fills it.
+    let aspect = if ex > 0.0 { ey / ex } else { 1.0 };
+    let height = (170.0 + 700.0 * aspect).clamp(380.0, 900.0) as u32;
+    let width = if aspect > 1.2 { 800 } else { 1000 };
+    let spacing = extra_f64(s, "spacing");
+    page.text(format!(
+        "Particle maps at the last snapshot, {} ({} particles; each drawn as a square of the \
+         initial spacing).",
+        fmt_time(t, tu),
+        x.len()
+    ));
+    let base = |title: String, bar: String| {
+        let mut f = FieldMap::new(title, bar);
+        f.length_unit = lu;
+        f.size = (width, height);
+        f.particle_spacing = spacing;
+        f
+    };
+    let mut maps: Vec<(String, String, Vec<f64>, Colormap, Option<(f64, f64)>, String)> =
+        Vec::new();
+    if let Some(rho) = snap.column("rho") {
+        maps.push((
+            "rho".into(),
+            "density ρ (kg/m³)".into(),
+            rho.to_vec(),
+            Colormap::Viridis,
+            None,
+            "density".into(),
+        ));
+    }
+    if let Some(p) = snap.column("p") {
+        let (u, f) = stress_unit(max_abs(p));
+        maps.push((
+            "p".into(),
+            format!("pressure p ({u})"),
+            scaled(p, f),
+            Colormap::Diverging,
+            None,
+            "pressure".into(),
+        ));
+    }
+    for (col, sym) in [("vx", "vₓ"), ("vy", "vᵧ")] {
+        if let Some(v) = snap.column(col) {
+            maps.push((
+                col.into(),
+                format!("velocity {sym} (m/s)"),
+                v.to_vec(),
+                Colormap::Diverging,
+                None,
+                format!("velocity component {sym}"),
+            ));
+        }
+    }
+    if let (Some(sxx), Some(syy), Some(sxy)) =
+        (snap.column("sxx"), snap.column("syy"), snap.column("sxy"))
+    {
+        // Plane strain: S_zz = -(S_xx + S_yy); von Mises σ_eq = √(3/2 S:S).
+        let vm: Vec<f64> = (0..sxx.len())
+            .map(|i| {
+                let szz = -(sxx[i] + syy[i]);
+                (1.5 * (sxx[i].powi(2) + syy[i].powi(2) + szz.powi(2) + 2.0 * sxy[i].powi(2)))
+                    .sqrt()
+            })
+            .collect();
+        let (u, f) = stress_unit(max_abs(&vm));
+        maps.push((
+            "von_mises".into(),
+            format!("von Mises stress σ_eq ({u})"),
+            scaled(&vm, f),
+            Colormap::Viridis,
+            None,
+            "von Mises equivalent of the deviatoric stress, √(3/2 S:S) with S_zz = −(S_xx + S_yy)"
+                .into(),
+        ));
+    }
+    if let Some(ep) = snap.column("plastic_strain") {
+        maps.push((
+            "plastic_strain".into(),
+            "plastic strain εₚ (–)".into(),
+            ep.to_vec(),
+            Colormap::Viridis,
+            None,
+            "equivalent plastic strain".into(),
+        ));
+    }
+    let damage = snap.column("damage");
+    if let Some(d) = damage {
+        maps.push((
+            "damage".into(),
+            "damage D (–)".into(),
+            d.to_vec(),
+            Colormap::Damage,
+            Some((0.0, 1.0)),
+            "tensile damage (0 intact, 1 failed)".into(),
+        ));
+    }
+    for (col, bar, values, cmap, fixed, what) in maps {
+        if is_constant(&values) {
+            let v = values.first().copied().unwrap_or(f64::NAN);
+            page.text(format!(
+                "{what} is uniform ({}) at {}; no map drawn.",
+                fmt_sig(v, 4),
+                fmt_time(t, tu)
+            ));
+            continue;
+        }
+        let title = match col.as_str() {
+            "von_mises" => "von Mises stress".to_string(),
+            _ => what.clone(),
+        };
+        let mut spec = base(
+            format!("{}: {title} at {}", run.label, fmt_time(t, tu)),
+            bar,
+        );
+        spec.colormap = cmap;
+        spec.range = fixed;
+        ctx.figure(
+            page,
+            spec.size,
+            format!("{}_map_{col}.png", run.label),
+            format!("{}: {what}, {}.", run.label, fmt_time(t, tu)),
+            |p| render_field_map(p, &spec, x, y, &values, None),
+        );
+    }
+    // Intact material only: the fragments, coloured by their axial velocity.
+    if let (Some(d), Some(vx)) = (damage, snap.column("vx")) {
+        if d.iter().any(|&v| v > 0.0) {
+            let threshold = shatter_solver::fragments::DEFAULT_DAMAGE_THRESHOLD;
+            let mask: Vec<bool> = d.iter().map(|&v| v < threshold).collect();
+            let intact = mask.iter().filter(|m| **m).count();
+            let mut spec = base(
+                format!(
+                    "{}: intact material (D < {threshold}) at {}",
+                    run.label,
+                    fmt_time(t, tu)
+                ),
+                "velocity vₓ (m/s)".into(),
+            );
+            spec.colormap = Colormap::Diverging;
+            ctx.figure(
+                page,
+                spec.size,
+                format!("{}_map_intact.png", run.label),
+                format!(
+                    "{}: only the particles with damage D < {threshold} ({intact} of {}), \
+                     coloured by vₓ; gaps are the cracks, each connected patch a fragment, {}.",
+                    run.label,
+                    d.len(),
+                    fmt_time(t, tu)
+                ),
+                |p| render_field_map(p, &spec, x, y, vx, Some(&mask)),
+            );
+        }
+    }
+}
+
+fn histories(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&str, f64)) {
+    let file = extra_str(s, "history").unwrap_or("history.csv");
+    let h = match shatter_validation::read_time_series_csv(run.dir.join(file)) {
+        Ok(h) => h,
+        Err(e) => {
+            ctx.note_skip(page, format!("{}: no time history: {e}", run.label));
+            return;
+        }
+    };
+    let Some(time) = h.column("time") else { return };
+    let ts = scaled(time, tu.1);
+    let x_label = format!("time t ({})", tu.0);
+    let eu = energy_unit(s.dimension);
+    let e0 = s
+        .extra
+        .get("energy")
+        .and_then(|e| e.get("initial_total"))
+        .and_then(Value::as_f64);
+    let cols = ["kinetic", "internal", "boundary_work", "total"];
+    if cols.iter().all(|c| h.column(c).is_some()) {
+        let kin = h.column("kinetic").unwrap();
+        let int = h.column("internal").unwrap();
+        let work = h.column("boundary_work").unwrap();
+        let tot = h.column("total").unwrap();
+        let budget: Vec<f64> = work.iter().map(|w| e0.unwrap_or(tot[0]) + w).collect();
+        let mut series = vec![
+            Series::line("kinetic", &ts, kin),
+            Series::line("internal", &ts, int),
+            Series::line("total E", &ts, tot),
+        ];
+        if max_abs(work) > 0.0 {
+            series.push(Series::line("boundary work W", &ts, work));
+            series.push(Series::new(
+                "E(0) + W (budget)",
+                &ts,
+                &budget,
+                SeriesStyle::Dashed,
+            ));
+        }
+        let spec = ChartSpec::new(
+            format!("{}: energy budget", run.label),
+            x_label.clone(),
+            format!("energy ({eu})"),
+        )
+        .size(1000, 620);
+        ctx.figure(
+            page,
+            spec.size,
+            format!("{}_energy.png", run.label),
+            format!(
+                "{}: kinetic, internal and total energy{} against time ({eu}; {}).",
+                run.label,
+                if max_abs(work) > 0.0 {
+                    ", the work done by the held boundaries W and the budget E(0) + W"
+                } else {
+                    ""
+                },
+                if s.dimension == 2 {
+                    "per unit depth"
+                } else {
+                    "per unit area"
+                }
+            ),
+            |p| line_chart(p, &spec, &series),
+        );
+    }
+    if let Some(err) = h.column("energy_error") {
+        let abs: Vec<f64> = err.iter().map(|e| e.abs()).collect();
+        if abs.iter().all(|e| *e == 0.0) {
+            page.text("The energy error is exactly 0 at every recorded time.");
+        } else {
+            let tol = spec_ptr(s, "/validation/energy_tolerance").and_then(Value::as_f64);
+            let tol_line: Vec<f64> = ts.iter().map(|_| tol.unwrap_or(f64::NAN)).collect();
+            let mut series = vec![Series::line("|E(t) − E(0) − W(t)| / E_scale", &ts, &abs)];
+            if tol.is_some() {
+                series.push(Series::new(
+                    "acceptance bound",
+                    &ts,
+                    &tol_line,
+                    SeriesStyle::Dashed,
+                ));
+            }
+            let spec = ChartSpec::new(
+                format!("{}: energy conservation error", run.label),
+                x_label.clone(),
+                "relative energy error (–)",
+            )
+            .scales(Scale::Linear, Scale::Log)
+            .size(1000, 560);
+            ctx.figure(
+                page,
+                spec.size,
+                format!("{}_energy_error.png", run.label),
+                format!(
+                    "{}: relative energy error |E(t) − E(0) − W(t)| / E_scale (log scale){}.",
+                    run.label,
+                    tol.map_or(String::new(), |t| format!(
+                        "; dashed: the acceptance bound {}",
+                        fmt_sig(t, 3)
+                    ))
+                ),
+                |p| line_chart(p, &spec, &series),
+            );
+        }
+    }
+    if let Some(dt) = h.column("dt") {
+        if dt.iter().any(|d| *d > 0.0) {
+            let dts = scaled(dt, tu.1);
+            let spec = ChartSpec::new(
+                format!("{}: time step", run.label),
+                x_label.clone(),
+                format!("time step Δt ({})", tu.0),
+            )
+            .size(1000, 500)
+            .legend(LegendPosition::Hidden);
+            let series = [Series::line("Δt", &ts, &dts)];
+            ctx.figure(
+                page,
+                spec.size,
+                format!("{}_dt.png", run.label),
+                format!(
+                    "{}: the time step chosen by the CFL and force criteria.",
+                    run.label
+                ),
+                |p| line_chart(p, &spec, &series),
+            );
+        }
+    }
+    let base_cols = [
+        "time",
+        "kinetic",
+        "internal",
+        "boundary_work",
+        "total",
+        "energy_error",
+        "dt",
+        "min_pair_distance",
+    ];
+    let probes: Vec<(String, &[f64])> = h
+        .columns
+        .iter()
+        .filter(|c| !base_cols.contains(&c.as_str()))
+        .filter_map(|c| {
+            let (probe, comp) = c.rsplit_once('_')?;
+            let sym = match comp {
+                "vx" => "vₓ",
+                "vy" => "vᵧ",
+                "vz" => "v_z",
+                _ => return None,
+            };
+            Some((format!("{probe}: mean {sym}"), h.column(c)?))
+        })
+        .collect();
+    if !probes.is_empty() {
+        let series: Vec<Series> = probes
+            .iter()
+            .map(|(l, v)| Series::line(l.clone(), &ts, v))
+            .collect();
+        let spec = ChartSpec::new(
+            format!("{}: probe velocities", run.label),
+            x_label,
+            "mass-weighted mean velocity (m/s)",
+        )
+        .size(1000, 560);
+        ctx.figure(
+            page,
+            spec.size,
+            format!("{}_probes.png", run.label),
+            format!(
+                "{}: mass-weighted mean velocity of the particles in each probe region.",
+                run.label
+            ),
+            |p| line_chart(p, &spec, &series),
+        );
+    }
+}
+
+fn fragments(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&str, f64)) {
+    let mut curves: Vec<(String, Vec<f64>)> = Vec::new();
+    for (i, snap) in s.snapshots.iter().enumerate() {
+        let path = run.dir.join(format!("fragments_{i:03}.csv"));
+        if !path.exists() {
+            continue;
+        }
+        match shatter_validation::read_time_series_csv(&path) {
+            Ok(t) => {
+                if let Some(m) = t.column("mass") {
+                    curves.push((fmt_time(snap.time, tu), m.to_vec()));
+                }
+            }
+            Err(e) => ctx.note_skip(page, format!("{}: {e}", run.label)),
+        }
+    }
+    if curves.is_empty() {
+        return;
+    }
+    let mu = mass_unit(s.dimension);
+    // The Grady-Kipp size as a mass: the rod's mass per length times L_GK.
+    let mut caption_extra = String::new();
+    let marker = match rod_fragments(&run.dir) {
+        Ok(f) => {
+            let rod_length = spec_ptr(s, "/validation/rod_length").and_then(Value::as_f64);
+            let total_mass = s
+                .snapshots
+                .last()
+                .and_then(|l| read_snapshot(run.dir.join(&l.file)).ok())
+                .and_then(|snap| snap.column("mass").map(|m| m.iter().sum::<f64>()));
+            match (rod_length, total_mass) {
+                (Some(l), Some(m)) if l > 0.0 => {
+                    let mass = m * f.expected_size / l;
+                    caption_extra = format!(
+                        " Dashed: the Grady–Kipp fragment size L = {} mm, as the mass of that \
+                         length of rod, {} {mu}; Grady–Kipp expects {} breaks, the run has {} \
+                         (fragments ≥ 1 % of the rod's mass, mean length {} mm).",
+                        fmt_sig(f.expected_size * 1e3, 3),
+                        fmt_sig(mass, 3),
+                        fmt_sig(f.expected_breaks, 3),
+                        f.breaks,
+                        fmt_sig(f.mean_length * 1e3, 3)
+                    );
+                    Some((
+                        mass,
+                        format!("Grady–Kipp size {} mm", fmt_sig(f.expected_size * 1e3, 3)),
+                    ))
+                }
+                _ => None,
+            }
+        }
+        Err(_) => None,
+    };
+    let spec = ChartSpec::new(
+        format!("{}: cumulative fragment-mass distribution", run.label),
+        format!("fragment mass m ({mu})"),
+        "number of fragments N(≥ m)",
+    )
+    .size(1000, 680);
+    ctx.figure(
+        page,
+        spec.size,
+        format!("{}_fragment_masses.png", run.label),
+        format!(
+            "{}: number of fragments of mass ≥ m (friends-of-friends over particles with \
+             D < 0.5), one curve per snapshot.{caption_extra}",
+            run.label
+        ),
+        |p| {
+            loglog_cumulative_mass(
+                p,
+                &spec,
+                &curves,
+                marker.as_ref().map(|(m, l)| (*m, l.as_str())),
+            )
+        },
+    );
+}
+
+fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
+    let Some(file) = extra_str(s, "flaws") else {
+        return;
+    };
+    let table = match shatter_validation::read_time_series_csv(run.dir.join(file)) {
+        Ok(t) => t,
+        Err(e) => {
+            ctx.note_skip(page, format!("{}: {e}", run.label));
+            return;
+        }
+    };
+    let (Some(node), Some(thresholds)) = (table.column("node"), table.column("threshold")) else {
+        ctx.note_skip(
+            page,
+            format!("{}: flaws file lacks node/threshold columns", run.label),
+        );
+        return;
+    };
+    let k = spec_ptr(s, "/damage/weibull_k").and_then(Value::as_f64);
+    let m = spec_ptr(s, "/damage/weibull_m").and_then(Value::as_f64);
+    let volume = extra_f64(s, "flaw_volume");
+    if let (Some(k), Some(m), Some(v)) = (k, m, volume) {
+        let (lo, hi) = range(thresholds);
+        if lo > 0.0 && hi > lo {
+            let bins = 24;
+            let (a, b) = (lo * (1.0 - 1e-9), hi * (1.0 + 1e-9));
+            let edges: Vec<f64> = (0..=bins)
+                .map(|i| a * (b / a).powf(i as f64 / bins as f64))
+                .collect();
+            let mut counts = vec![0.0; bins];
+            for &t in thresholds {
+                let i = edges.partition_point(|e| *e <= t).saturating_sub(1);
+                counts[i.min(bins - 1)] += 1.0;
+            }
+            let law = |e: f64| k * v * e.powf(m);
+            let expected: Vec<f64> = edges
+                .windows(2)
+                .enumerate()
+                .map(|(i, w)| law(w[1]) - if i == 0 { 0.0 } else { law(w[0]) })
+                .collect();
+            let spec = ChartSpec::new(
+                format!("{}: Weibull flaw activation thresholds", run.label),
+                "activation threshold strain ε (–)",
+                "flaws per bin",
+            )
+            .scales(Scale::Log, Scale::Log)
+            .size(1000, 620);
+            ctx.figure(
+                page,
+                spec.size,
+                format!("{}_weibull_thresholds.png", run.label),
+                format!(
+                    "{}: histogram of the {} flaw thresholds (log bins) against the Weibull count \
+                     law N(ε) = k V ε^m with k = {} m⁻³, m = {}, V = {} (the flaw volume \
+                     recorded by the run): expected per bin N(ε_b) − N(ε_a).",
+                    run.label,
+                    thresholds.len(),
+                    fmt_sig(k, 3),
+                    fmt_sig(m, 3),
+                    fmt_sig(v, 4)
+                ),
+                |p| histogram_with_expectation(p, &spec, &edges, &counts, &expected),
+            );
+        }
+    }
+    let n_nodes = s.n_particles as usize;
+    if n_nodes == 0 || thresholds.len() < n_nodes {
+        return;
+    }
+    let mut per_node = vec![0usize; n_nodes];
+    for &i in node {
+        if let Some(c) = per_node.get_mut(i as usize) {
+            *c += 1;
+        }
+    }
+    let max_count = per_node.iter().copied().max().unwrap_or(0);
+    let mut observed = vec![0.0; max_count + 1];
+    for &c in &per_node {
+        observed[c] += 1.0;
+    }
+    let mut expected = shatter_validation::flaws_per_node_expected(n_nodes, thresholds.len());
+    let len = observed.len().max(expected.len()).max(2);
+    observed.resize(len, 0.0);
+    expected.resize(len, 0.0);
+    // Counts c = 1, 2, …: one bin per count, centred on it (no node holds 0 flaws).
+    let edges: Vec<f64> = (1..=len).map(|c| c as f64 - 0.5).collect();
+    let spec = ChartSpec::new(
+        format!("{}: flaws per node", run.label),
+        "flaws held by a node c",
+        "number of nodes",
+    )
+    .scales(Scale::Linear, Scale::Log)
+    .size(1000, 620);
+    let (obs, exp) = (observed[1..].to_vec(), expected[1..].to_vec());
+    ctx.figure(
+        page,
+        spec.size,
+        format!("{}_weibull_per_node.png", run.label),
+        format!(
+            "{}: how many of the {n_nodes} nodes hold c flaws ({} flaws in all), against random \
+             assignment stopped when every node holds one (zero-truncated Poisson, \
+             weibull::flaws_per_node_expected).",
+            run.label,
+            thresholds.len()
+        ),
+        |p| histogram_with_expectation(p, &spec, &edges, &obs, &exp),
+    );
+}

@@ -1,0 +1,302 @@
+//! The HTML report (issue: reports, part 1): the page links every plot it drew and
+//! every check of every run, with the right counts; every plot is a PNG of the size
+//! it was drawn at with something drawn on it; the page loads every image in a real
+//! browser; and the quick suite's table of checks is pinned as a snapshot.
+
+use crate::common::scratch;
+use crate::verification::run_quick;
+use shatter::report::{ReportOutcome, write_report};
+use shatter::suite::{SuiteEntry, load_catalogue, run_suite};
+use shatter_reports::{fmt_sig, html::escape, png_stats};
+use shatter_validation::{Check, read_summary};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+/// Two short runs (Sod to 20 ms, the piston to 20 µs) and their report, made once
+/// for the tests of this file.
+fn fixture() -> &'static (Vec<PathBuf>, ReportOutcome) {
+    static FIXTURE: OnceLock<(Vec<PathBuf>, ReportOutcome)> = OnceLock::new();
+    FIXTURE.get_or_init(|| {
+        let (sod, _) = run_quick("sod", "report", &["time.end=0.02"]);
+        let (piston, _) = run_quick("piston", "report", &["time.end=2e-5"]);
+        let dirs = vec![sod, piston];
+        let out = scratch("report-fixture");
+        let outcome = write_report(&dirs, &out).expect("report is written");
+        (dirs, outcome)
+    })
+}
+
+/// `src` attributes of every `<img>` of a page.
+fn img_sources(html: &str) -> Vec<String> {
+    html.split("<img ")
+        .skip(1)
+        .filter_map(|t| {
+            let start = t.find("src=\"")? + 5;
+            let end = start + t[start..].find('"')?;
+            Some(t[start..end].to_string())
+        })
+        .collect()
+}
+
+/// The page of `outcome` links exactly the figures it reports, each a PNG of its
+/// drawn size with non-background pixels, and lists every check of `dirs` with the
+/// right pass/fail count.
+fn assert_page_complete(dirs: &[PathBuf], outcome: &ReportOutcome, labels: &[String]) {
+    let html = std::fs::read_to_string(&outcome.index).unwrap();
+    let out = outcome.index.parent().unwrap();
+    let linked = img_sources(&html);
+    let drawn: Vec<String> = outcome
+        .images
+        .iter()
+        .map(|f| f.path.strip_prefix(out).unwrap().display().to_string())
+        .collect();
+    assert_eq!(linked, drawn, "page links differ from the figures drawn");
+    let mut pngs: Vec<String> = std::fs::read_dir(out)
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().to_string_lossy().to_string();
+            name.ends_with(".png").then_some(name)
+        })
+        .collect();
+    pngs.sort();
+    let mut sorted = drawn.clone();
+    sorted.sort();
+    assert_eq!(pngs, sorted, "every PNG in the folder is linked");
+    for f in &outcome.images {
+        let s = png_stats(&f.path).unwrap();
+        assert_eq!((s.width, s.height), f.size, "{}", f.path.display());
+        let pixels = u64::from(s.width) * u64::from(s.height);
+        assert!(
+            s.non_background * 100 > pixels,
+            "{}: only {} of {pixels} pixels drawn",
+            f.path.display(),
+            s.non_background
+        );
+    }
+
+    let checks: Vec<(String, Check)> = dirs
+        .iter()
+        .zip(labels)
+        .flat_map(|(d, l)| {
+            read_summary(d)
+                .unwrap()
+                .checks
+                .into_iter()
+                .map(move |c| (l.clone(), c))
+        })
+        .collect();
+    assert!(!checks.is_empty());
+    let passed = checks.iter().filter(|(_, c)| c.passed).count();
+    let total = checks.len();
+    assert_eq!((outcome.passed, outcome.failed), (passed, total - passed));
+    let summary = if passed == total {
+        format!("All checks of this report: {total} of {total} passed")
+    } else {
+        format!(
+            "All checks of this report: {passed} of {total} passed, {} FAILED",
+            total - passed
+        )
+    };
+    assert!(html.contains(&summary), "page lacks {summary:?}");
+    for (label, c) in &checks {
+        let cells = format!(
+            "<td>{}</td><td>{}</td><td class=\"num\">{}</td>",
+            escape(label),
+            escape(&c.name),
+            escape(&fmt_sig(c.value, 4))
+        );
+        assert!(html.contains(&cells), "page lacks the row {cells}");
+        assert!(html.contains(&escape(&c.note)), "note of {}", c.name);
+    }
+    let json_start = html.find("id=\"shatter-checks\">").unwrap() + 20;
+    let json_end = json_start + html[json_start..].find("</script>").unwrap();
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&html[json_start..json_end]).unwrap();
+    assert_eq!(rows.len(), total);
+    for d in dirs {
+        let s = read_summary(d).unwrap();
+        let case_file = s.extra["case_file"].as_str().unwrap();
+        assert!(html.contains(&escape(case_file)), "provenance of {case_file}");
+    }
+    for key in ["commit", "date", "machine", "processor", "threads"] {
+        assert!(html.contains(key), "provenance lacks {key}");
+    }
+}
+
+/// The two-run report: per-run profiles with the analytic references (Sod: exact
+/// Riemann; piston: Rankine-Hugoniot), energy histories, every check and the counts.
+#[test]
+fn report_of_two_runs_links_every_image_and_check() {
+    let (dirs, outcome) = fixture();
+    assert_page_complete(dirs, outcome, &["sod".into(), "piston".into()]);
+    let names: Vec<String> = outcome
+        .images
+        .iter()
+        .map(|f| f.path.file_name().unwrap().to_string_lossy().to_string())
+        .collect();
+    for expected in [
+        "sod_profile_rho.png",
+        "sod_profile_p.png",
+        "sod_profile_vx.png",
+        "sod_energy.png",
+        "piston_profile_rho.png",
+        "piston_profile_p.png",
+        "piston_profile_vx.png",
+        "piston_profile_sxx.png",
+        "piston_energy.png",
+        "piston_energy_error.png",
+    ] {
+        assert!(names.iter().any(|n| n == expected), "no {expected}");
+    }
+    let html = std::fs::read_to_string(&outcome.index).unwrap();
+    assert!(html.contains("exact Riemann solution"));
+    assert!(html.contains("Rankine–Hugoniot"));
+    assert!(html.contains("particle-steps/s"));
+}
+
+fn find_chromium() -> Option<PathBuf> {
+    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.exists())
+}
+
+/// Runs headless Chromium on `page` and returns the DOM it dumped, killing the
+/// browser after `limit`.
+fn chromium_dump_dom(chromium: &Path, page: &Path, profile: &Path, limit: Duration) -> String {
+    let mut child = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--virtual-time-budget=10000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg("--dump-dom")
+        .arg(format!("file://{}", page.display()))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("chromium starts");
+    let mut stdout = child.stdout.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        std::io::Read::read_to_string(&mut stdout, &mut s).ok();
+        s
+    });
+    let started = Instant::now();
+    loop {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        if started.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("chromium did not finish within {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    reader.join().unwrap()
+}
+
+/// The page in a real browser: a copy with a script that counts the images that
+/// decoded (naturalWidth > 0) into the title, dumped by headless Chromium. Skipped,
+/// with a message, where no Chromium is installed (.ci/run installs it).
+#[test]
+fn report_page_loads_every_image_in_chromium() {
+    let Some(chromium) = find_chromium() else {
+        println!(
+            "SKIPPED report_page_loads_every_image_in_chromium: no /usr/bin/chromium \
+             (apt-get install -y chromium; .ci/run does this when apt is available)"
+        );
+        return;
+    };
+    let (_, outcome) = fixture();
+    let html = std::fs::read_to_string(&outcome.index).unwrap();
+    // Lazy images below the fold would not load in a headless dump: load them all.
+    let probe = html.replace("loading=\"lazy\"", "loading=\"eager\"").replace(
+        "</body>",
+        "<script>window.addEventListener('load', function () {\n\
+         var imgs = Array.prototype.slice.call(document.images);\n\
+         var ok = imgs.filter(function (i) { return i.complete && i.naturalWidth > 0; });\n\
+         document.title = 'images-loaded ' + ok.length + ' of ' + imgs.length;\n\
+         });</script>\n</body>",
+    );
+    let dir = outcome.index.parent().unwrap();
+    let page = dir.join("browser-probe.html");
+    std::fs::write(&page, probe).unwrap();
+    let profile = scratch("report-chromium-profile");
+    let dom = chromium_dump_dom(&chromium, &page, &profile, Duration::from_secs(120));
+    std::fs::remove_file(&page).unwrap();
+    let title = dom
+        .split("<title>")
+        .nth(1)
+        .and_then(|t| t.split("</title>").next())
+        .unwrap_or_else(|| panic!("no title in the dumped DOM: {}", &dom[..dom.len().min(500)]));
+    let n = outcome.images.len();
+    assert_eq!(title, format!("images-loaded {n} of {n}"), "browser title");
+}
+
+/// The quick suite's checks, one line each: case, check, reference, tolerance,
+/// the value to 2 significant digits (stable across machines) and the verdict.
+fn quick_table(entries: &[SuiteEntry]) -> String {
+    let mut out = format!(
+        "{:<18} {:<42} {:>10} {:>9} {:>9}  {}\n",
+        "case", "check", "reference", "tolerance", "value", "result"
+    );
+    for e in entries {
+        if let Some(err) = &e.error {
+            out.push_str(&format!("{:<18} {:<42} error: {err}\n", e.case, "run"));
+        }
+        for c in &e.checks {
+            out.push_str(&format!(
+                "{:<18} {:<42} {:>10} {:>9} {:>9}  {}\n",
+                e.case,
+                c.name,
+                fmt_sig(c.reference, 4),
+                fmt_sig(c.tolerance, 4),
+                fmt_sig(c.value, 2),
+                if c.passed { "pass" } else { "FAIL" }
+            ));
+        }
+    }
+    out
+}
+
+/// The quick suite (every case at its quick tier, run once): its table of checks
+/// as an insta snapshot, and its report: every run's plots (2-D field maps, damage,
+/// fragment masses with the Grady-Kipp size, Weibull histograms) linked and drawn.
+#[test]
+fn report_of_quick_suite_and_its_check_table() {
+    let cases = load_catalogue("quick").expect("shipped cases load");
+    let out = scratch("report-quick-suite");
+    let entries = run_suite(&cases, &out.join("runs"), false);
+    insta::assert_snapshot!("quick_suite_checks", quick_table(&entries));
+
+    let dirs: Vec<PathBuf> = entries.iter().map(|e| e.dir.clone()).collect();
+    let outcome = write_report(&dirs, &out.join("report")).expect("report is written");
+    let labels: Vec<String> = entries.iter().map(|e| e.case.clone()).collect();
+    assert_page_complete(&dirs, &outcome, &labels);
+    let names: Vec<String> = outcome
+        .images
+        .iter()
+        .map(|f| f.path.file_name().unwrap().to_string_lossy().to_string())
+        .collect();
+    for expected in [
+        "tensile_rod_map_damage.png",
+        "tensile_rod_map_intact.png",
+        "tensile_rod_fragment_masses.png",
+        "tensile_rod_weibull_thresholds.png",
+        "tensile_rod_weibull_per_node.png",
+        "oscillating_plate_probes.png",
+        "spinning_body_map_vx.png",
+    ] {
+        assert!(names.iter().any(|n| n == expected), "no {expected}");
+    }
+}
