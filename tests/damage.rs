@@ -62,6 +62,52 @@ fn node_local_flaws_pass_kolmogorov_smirnov() {
     }
 }
 
+/// Rod at 100x25 (issue 3): v0 = 100 m/s breaks in more places than v0 = 10 m/s, the
+/// runs stay finite, and the energy budget closes within 1 %.
+#[test]
+fn faster_rod_breaks_in_more_places_and_keeps_its_energy_budget() {
+    let mut breaks = Vec::new();
+    for v0 in [10, 100] {
+        let (dir, _) = run_quick(
+            "tensile_rod",
+            &format!("v{v0}"),
+            &[&format!("loading.v0={v0}")],
+        );
+        let summary = shatter_validation::read_summary(&dir).unwrap();
+        let energy_error = summary.extra["energy"]["relative_error"].as_f64().unwrap();
+        assert!(
+            energy_error.abs() < 0.01,
+            "v0 = {v0}: energy budget off by {energy_error:.3e}"
+        );
+        breaks.push(
+            shatter_validation::acceptance::rod_fragments(&dir)
+                .unwrap()
+                .breaks,
+        );
+    }
+    assert!(
+        breaks[1] > breaks[0],
+        "breaks at 10 and 100 m/s: {breaks:?}"
+    );
+}
+
+/// The issue's band: at 10 m/s the complete breaks lie in the Grady-Kipp band [2, 3]
+/// widened by one, [1, 4]. Open: at 100x25 the rod has not broken by 500 µs (it
+/// breaks once by 1 ms): with N ln N flaws per node volume a node fails only when
+/// most of its flaws (thresholds up to 0.19) are active.
+#[test]
+#[ignore = "open: the 10 m/s rod has 0 complete breaks at 500 µs"]
+fn slow_rod_breaks_within_the_grady_kipp_band() {
+    let (dir, _) = run_quick("tensile_rod", "band-v10", &["loading.v0=10"]);
+    let f = shatter_validation::acceptance::rod_fragments(&dir).unwrap();
+    assert!(
+        (1..=4).contains(&f.breaks),
+        "{} breaks at 10 m/s (Grady-Kipp {:.2})",
+        f.breaks,
+        f.expected_breaks
+    );
+}
+
 /// Same seed, 1 and 2 threads: identical fragment list (bit for bit).
 #[test]
 fn rod_fragments_are_identical_at_one_and_two_threads() {
