@@ -4,7 +4,9 @@
 use crate::io::{CsvTable, WriteError, prepare_dir, write_atomic};
 use indicatif::{ProgressBar, ProgressStyle};
 use shatter_cases::LoadedCase;
-use shatter_cases::spec::PackageName;
+use shatter_cases::spec::{PackageName, ProbeComponentName};
+use shatter_solver::Vector;
+use shatter_solver::probe::{Probe, ProbeComponent};
 use shatter_solver::{Simulation, SolverError};
 use shatter_validation::{RunSummary, SnapshotRef};
 use std::path::{Path, PathBuf};
@@ -59,11 +61,6 @@ pub fn git_commit() -> Option<String> {
         .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
-struct Probe {
-    name: String,
-    members: Vec<usize>,
-}
-
 fn run_dim<const D: usize>(
     case: &LoadedCase,
     out_dir: &Path,
@@ -96,17 +93,20 @@ fn run_dim<const D: usize>(
         .output
         .probes
         .iter()
-        .map(|p| Probe {
-            name: p.name.clone(),
-            members: (0..scene.particles.len())
-                .filter(|&i| {
-                    (0..D).all(|k| {
-                        let x = scene.particles.position[i][k];
-                        x >= p.region.min[k] && x <= p.region.max[k]
-                    })
-                })
-                .collect(),
+        .map(|p| {
+            let component = match p.component {
+                ProbeComponentName::X => ProbeComponent::Axis(0),
+                ProbeComponentName::Y => ProbeComponent::Axis(1),
+                ProbeComponentName::Radial => ProbeComponent::Radial,
+            };
+            let lo = Vector::<D>::from_fn(|k, _| p.region.min[k]);
+            let hi = Vector::<D>::from_fn(|k, _| p.region.max[k]);
+            Probe::select(&p.name, component, &scene.particles, &lo, &hi)
         })
+        .collect();
+    let mut visar: Vec<CsvTable> = probes
+        .iter()
+        .map(|_| CsvTable::new(&["time", "velocity"]))
         .collect();
     let has = |p: PackageName| spec.physics.packages.contains(&p);
     let strength = has(PackageName::DeviatoricStress);
@@ -164,34 +164,36 @@ fn run_dim<const D: usize>(
         ProgressBar::hidden()
     };
 
-    let record_history = |sim: &Simulation<D>, history: &mut CsvTable, max_kinetic: &mut f64| {
-        let e = sim.energy();
-        *max_kinetic = max_kinetic.max(e.kinetic);
-        let scale = energy_scale(e0, e.boundary_work, *max_kinetic);
-        let err = (e.total() - e0 - e.boundary_work) / scale;
-        let mut row = vec![
-            sim.time,
-            e.kinetic,
-            e.internal,
-            e.boundary_work,
-            e.total(),
-            err,
-            sim.last_vote.dt,
-            sim.min_pair_distance(),
-        ];
-        for p in &probes {
-            let mut mass = 0.0;
-            let mut mv = [0.0; 3];
-            for &i in &p.members {
-                mass += sim.state.mass[i];
+    let mut record_history =
+        |sim: &Simulation<D>, history: &mut CsvTable, max_kinetic: &mut f64| {
+            let e = sim.energy();
+            *max_kinetic = max_kinetic.max(e.kinetic);
+            let scale = energy_scale(e0, e.boundary_work, *max_kinetic);
+            let err = (e.total() - e0 - e.boundary_work) / scale;
+            let mut row = vec![
+                sim.time,
+                e.kinetic,
+                e.internal,
+                e.boundary_work,
+                e.total(),
+                err,
+                sim.last_vote.dt,
+                sim.min_pair_distance(),
+            ];
+            for (p, trace) in probes.iter().zip(visar.iter_mut()) {
                 for k in 0..D {
-                    mv[k] += sim.state.mass[i] * sim.state.velocity[i][k];
+                    row.push(
+                        Probe {
+                            component: ProbeComponent::Axis(k),
+                            ..p.clone()
+                        }
+                        .sample(&sim.state),
+                    );
                 }
+                trace.row(&[sim.time, p.sample(&sim.state)]);
             }
-            row.extend(mv.iter().take(D).map(|m| m / mass));
-        }
-        history.row(&row);
-    };
+            history.row(&row);
+        };
 
     let mut failure = None;
     let eps = 1e-12 * t_end;
@@ -244,6 +246,9 @@ fn run_dim<const D: usize>(
         record_history(&sim, &mut history, &mut max_kinetic);
     }
     history.write(&out_dir.join("history.csv"))?;
+    for (p, trace) in probes.iter().zip(&visar) {
+        trace.write(&out_dir.join(format!("visar_{}.csv", p.name)))?;
+    }
 
     let wall = started.elapsed().as_secs_f64();
     let threads = rayon::current_num_threads();

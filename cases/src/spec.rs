@@ -387,12 +387,25 @@ pub struct OutputSpec {
 }
 
 /// A probe: the mass-weighted mean velocity of the particles that start inside
-/// `region`, recorded in the time history as `<name>_vx`, `<name>_vy`.
+/// `region`, recorded in the time history as `<name>_vx`, `<name>_vy` and, for the
+/// chosen component, as the VISAR-like trace `visar_<name>.csv` (time, velocity).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeSpec {
     pub name: String,
     pub region: RegionSpec,
+    /// The velocity written to `visar_<name>.csv`: "x", "y" or "radial".
+    #[serde(default)]
+    pub component: ProbeComponentName,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ProbeComponentName {
+    #[default]
+    X,
+    Y,
+    Radial,
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]

@@ -12,6 +12,7 @@ pub mod kernel;
 pub mod material;
 pub mod neighbours;
 pub mod physics;
+pub mod probe;
 pub mod scene;
 pub mod simulation;
 pub mod state;
