@@ -71,6 +71,15 @@ impl CsvTable {
         self.text.push('\n');
     }
 
+    /// A table continued from its text (header included) and column count.
+    pub fn from_text(text: String, width: usize) -> Self {
+        CsvTable { text, width }
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
     pub fn write(&self, path: &Path) -> Result<(), WriteError> {
         write_atomic(path, self.text.as_bytes())
     }

@@ -19,30 +19,65 @@ pub struct Rung {
 pub fn rungs(path: &Path, tier: &str) -> Result<Vec<Rung>, CaseError> {
     let case = load_case(path, None, &[])?;
     let Some(ladder) = &case.spec.ladder else {
-        return Err(CaseError::new(path, "ladder", "this case has no [ladder] table (keys and the quick and full rungs)"));
+        return Err(CaseError::new(
+            path,
+            "ladder",
+            "this case has no [ladder] table (keys and the quick and full rungs)",
+        ));
     };
     let values = match tier {
         "quick" => &ladder.quick,
         "full" => &ladder.full,
-        other => return Err(CaseError::new(path, "ladder", format!("no tier `{other}`; allowed: `quick`, `full`"))),
+        other => {
+            return Err(CaseError::new(
+                path,
+                "ladder",
+                format!("no tier `{other}`; allowed: `quick`, `full`"),
+            ));
+        }
     };
     let sweep: Vec<Option<(String, toml::Value)>> = match &ladder.sweep {
-        Some(s) => s.values.iter().map(|v| Some((s.key.clone(), v.clone()))).collect(),
+        Some(s) => s
+            .values
+            .iter()
+            .map(|v| Some((s.key.clone(), v.clone())))
+            .collect(),
         None => vec![None],
     };
     let mut out = Vec::new();
     for extra in &sweep {
         for rung in values {
             if rung.len() != ladder.keys.len() {
-                return Err(CaseError::new(path, "ladder", format!("each rung needs {} values, one per key {:?}", ladder.keys.len(), ladder.keys)));
+                return Err(CaseError::new(
+                    path,
+                    "ladder",
+                    format!(
+                        "each rung needs {} values, one per key {:?}",
+                        ladder.keys.len(),
+                        ladder.keys
+                    ),
+                ));
             }
-            let mut overrides: Vec<String> = ladder.keys.iter().zip(rung).map(|(k, v)| format!("{k}={v}")).collect();
-            let mut label = vec![rung.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("x")];
+            let mut overrides: Vec<String> = ladder
+                .keys
+                .iter()
+                .zip(rung)
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect();
+            let mut label = vec![
+                rung.iter()
+                    .map(|v| v.to_string())
+                    .collect::<Vec<_>>()
+                    .join("x"),
+            ];
             if let Some((k, v)) = extra {
                 overrides.push(format!("{k}={v}"));
                 label.push(format!("{}={v}", k.rsplit('.').next().unwrap_or(k)));
             }
-            out.push(Rung { label: label.join("_"), overrides });
+            out.push(Rung {
+                label: label.join("_"),
+                overrides,
+            });
         }
     }
     Ok(out)
@@ -77,13 +112,25 @@ pub enum LadderError {
 }
 
 /// Runs every rung of `tier` into `out/<case>/<rung>` and writes `out/<case>/ladder.csv`.
-pub fn run_ladder(path: &Path, tier: &str, out: &Path, progress: bool) -> Result<Vec<LadderRow>, LadderError> {
+pub fn run_ladder(
+    path: &Path,
+    tier: &str,
+    out: &Path,
+    progress: bool,
+) -> Result<Vec<LadderRow>, LadderError> {
     let mut rows = Vec::new();
     let name = load_case(path, None, &[])?.spec.case.name;
     for rung in rungs(path, tier)? {
         let case = load_case(path, None, &rung.overrides)?;
         let dir = out.join(&name).join(&rung.label);
-        let outcome = run_case(&case, &dir, &RunOptions { progress })?;
+        let outcome = run_case(
+            &case,
+            &dir,
+            &RunOptions {
+                progress,
+                ..Default::default()
+            },
+        )?;
         let (checks, error) = match check_run(&dir) {
             Ok(c) => (c, outcome.failure.map(|f| f.to_string())),
             Err(e) => (Vec::new(), Some(e.to_string())),
@@ -96,7 +143,9 @@ pub fn run_ladder(path: &Path, tier: &str, out: &Path, progress: bool) -> Result
             figures.push(("grady_kipp_size".into(), f.expected_size));
             figures.push(("size_ratio".into(), f.mean_length / f.expected_size));
         }
-        if let Ok((deviation, p, total, coupon)) = shatter_validation::acceptance::flaw_statistics(&dir) {
+        if let Ok((deviation, p, total, coupon)) =
+            shatter_validation::acceptance::flaw_statistics(&dir)
+        {
             figures.push(("count_law_deviation".into(), deviation));
             figures.push(("flaws_per_node_chi2_p".into(), p));
             figures.push(("flaws".into(), total));
@@ -137,7 +186,9 @@ pub fn write_table(rows: &[LadderRow], path: &Path) -> Result<(), WriteError> {
             }
         }
     }
-    let mut text = String::from("rung,particles,steps,wall_seconds,particle_steps_per_second,per_core,threads");
+    let mut text = String::from(
+        "rung,particles,steps,wall_seconds,particle_steps_per_second,per_core,threads",
+    );
     for n in &names {
         text.push(',');
         text.push_str(n);
@@ -169,15 +220,24 @@ pub fn write_table(rows: &[LadderRow], path: &Path) -> Result<(), WriteError> {
         text.push('\n');
     }
     if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent).map_err(|source| WriteError { path: parent.to_path_buf(), source })?;
+        std::fs::create_dir_all(parent).map_err(|source| WriteError {
+            path: parent.to_path_buf(),
+            source,
+        })?;
     }
     write_atomic(path, text.as_bytes())
 }
 
 /// The table as aligned text for the terminal.
 pub fn format_rows(rows: &[LadderRow]) -> String {
-    let mut out = format!("{:<22} {:>9} {:>7} {:>9} {:>11}", "rung", "particles", "steps", "wall (s)", "steps/s/core");
-    let names: Vec<&str> = rows.first().map(|r| r.figures.iter().map(|(n, _)| n.as_str()).collect()).unwrap_or_default();
+    let mut out = format!(
+        "{:<22} {:>9} {:>7} {:>9} {:>11}",
+        "rung", "particles", "steps", "wall (s)", "steps/s/core"
+    );
+    let names: Vec<&str> = rows
+        .first()
+        .map(|r| r.figures.iter().map(|(n, _)| n.as_str()).collect())
+        .unwrap_or_default();
     for n in &names {
         out.push_str(&format!(" {:>14}", n));
     }

@@ -34,6 +34,48 @@ pub struct RunOutcome {
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
     pub progress: bool,
+    /// Write `checkpoint.bin` every this many steps.
+    pub checkpoint_every_steps: Option<u64>,
+    /// ... and/or every this many minutes of wall time.
+    pub checkpoint_every_minutes: Option<f64>,
+    /// Continue from `checkpoint.bin` in the output directory if there is one.
+    pub resume: bool,
+}
+
+const CHECKPOINT_MAGIC: &[u8; 8] = b"SHATRUN1";
+
+/// What the run loop itself carries between steps (floats as bits: exact).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct LoopState {
+    next_snapshot: usize,
+    next_history: u64,
+    max_kinetic: u64,
+    e0: u64,
+    snapshots: Vec<(u64, String)>,
+    last_fragments: Option<String>,
+    wall_before: f64,
+    history: String,
+    visar: Vec<String>,
+}
+
+fn write_checkpoint(dir: &Path, state: &LoopState, sim_bytes: &[u8]) -> Result<(), WriteError> {
+    let json = serde_json::to_vec(state).expect("loop state serialises");
+    let mut bytes = CHECKPOINT_MAGIC.to_vec();
+    bytes.extend_from_slice(&(json.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(&json);
+    bytes.extend_from_slice(sim_bytes);
+    write_atomic(&dir.join("checkpoint.bin"), &bytes)
+}
+
+fn read_checkpoint(dir: &Path) -> Option<(LoopState, Vec<u8>)> {
+    let bytes = std::fs::read(dir.join("checkpoint.bin")).ok()?;
+    if bytes.len() < 16 || &bytes[..8] != CHECKPOINT_MAGIC {
+        return None;
+    }
+    let len = u64::from_le_bytes(bytes[8..16].try_into().ok()?) as usize;
+    let json = bytes.get(16..16 + len)?;
+    let state: LoopState = serde_json::from_slice(json).ok()?;
+    Some((state, bytes[16 + len..].to_vec()))
 }
 
 /// Runs `case` and records it in `out_dir`.
@@ -111,10 +153,19 @@ fn run_dim<const D: usize>(
     let has = |p: PackageName| spec.physics.packages.contains(&p);
     let strength = has(PackageName::DeviatoricStress);
     let started = Instant::now();
-    let mut sim = Simulation::new(scene).map_err(|source| RunError::Solver {
+    let solver_error = |source| RunError::Solver {
         case: spec.case.name.clone(),
         source,
-    })?;
+    };
+    let resumed = if options.resume {
+        read_checkpoint(out_dir)
+    } else {
+        None
+    };
+    let mut sim = match &resumed {
+        Some((_, bytes)) => Simulation::restore(scene, bytes).map_err(solver_error)?,
+        None => Simulation::new(scene).map_err(solver_error)?,
+    };
 
     let t_end = spec.time.end;
     let mut snapshot_times: Vec<f64> = spec.time.snapshots.clone();
@@ -143,13 +194,36 @@ fn run_dim<const D: usize>(
     }
     let cols: Vec<&str> = history_columns.iter().map(String::as_str).collect();
     let mut history = CsvTable::new(&cols);
-    let e0 = sim.energy().total();
+    let mut e0 = sim.energy().total();
     let mut max_kinetic: f64 = 0.0;
     let mut snapshots = Vec::new();
     let mut next_snapshot = 0;
     let mut next_history = 0.0;
     let damage_on = has(PackageName::TensileDamage);
     let mut last_fragments: Option<String> = None;
+    let mut wall_before = 0.0;
+    if let Some((state, _)) = resumed {
+        next_snapshot = state.next_snapshot;
+        next_history = f64::from_bits(state.next_history);
+        max_kinetic = f64::from_bits(state.max_kinetic);
+        e0 = f64::from_bits(state.e0);
+        snapshots = state
+            .snapshots
+            .into_iter()
+            .map(|(t, file)| SnapshotRef {
+                time: f64::from_bits(t),
+                file,
+            })
+            .collect();
+        last_fragments = state.last_fragments;
+        wall_before = state.wall_before;
+        history = CsvTable::from_text(state.history, cols.len());
+        for (trace, text) in visar.iter_mut().zip(state.visar) {
+            *trace = CsvTable::from_text(text, 2);
+        }
+    }
+    let e0 = e0;
+    let mut last_checkpoint = (sim.step, Instant::now());
 
     let bar = if options.progress {
         let b = ProgressBar::new(1000);
@@ -164,36 +238,38 @@ fn run_dim<const D: usize>(
         ProgressBar::hidden()
     };
 
-    let mut record_history =
-        |sim: &Simulation<D>, history: &mut CsvTable, max_kinetic: &mut f64| {
-            let e = sim.energy();
-            *max_kinetic = max_kinetic.max(e.kinetic);
-            let scale = energy_scale(e0, e.boundary_work, *max_kinetic);
-            let err = (e.total() - e0 - e.boundary_work) / scale;
-            let mut row = vec![
-                sim.time,
-                e.kinetic,
-                e.internal,
-                e.boundary_work,
-                e.total(),
-                err,
-                sim.last_vote.dt,
-                sim.min_pair_distance(),
-            ];
-            for (p, trace) in probes.iter().zip(visar.iter_mut()) {
-                for k in 0..D {
-                    row.push(
-                        Probe {
-                            component: ProbeComponent::Axis(k),
-                            ..p.clone()
-                        }
-                        .sample(&sim.state),
-                    );
-                }
-                trace.row(&[sim.time, p.sample(&sim.state)]);
+    let record_history = |sim: &Simulation<D>,
+                          history: &mut CsvTable,
+                          visar: &mut Vec<CsvTable>,
+                          max_kinetic: &mut f64| {
+        let e = sim.energy();
+        *max_kinetic = max_kinetic.max(e.kinetic);
+        let scale = energy_scale(e0, e.boundary_work, *max_kinetic);
+        let err = (e.total() - e0 - e.boundary_work) / scale;
+        let mut row = vec![
+            sim.time,
+            e.kinetic,
+            e.internal,
+            e.boundary_work,
+            e.total(),
+            err,
+            sim.last_vote.dt,
+            sim.min_pair_distance(),
+        ];
+        for (p, trace) in probes.iter().zip(visar.iter_mut()) {
+            for k in 0..D {
+                row.push(
+                    Probe {
+                        component: ProbeComponent::Axis(k),
+                        ..p.clone()
+                    }
+                    .sample(&sim.state),
+                );
             }
-            history.row(&row);
-        };
+            trace.row(&[sim.time, p.sample(&sim.state)]);
+        }
+        history.row(&row);
+    };
 
     let mut failure = None;
     let eps = 1e-12 * t_end;
@@ -215,11 +291,35 @@ fn run_dim<const D: usize>(
             next_snapshot += 1;
         }
         if next_history <= sim.time + eps {
-            record_history(&sim, &mut history, &mut max_kinetic);
+            record_history(&sim, &mut history, &mut visar, &mut max_kinetic);
             next_history += history_dt;
         }
         if sim.time >= t_end - eps {
             break;
+        }
+        let due_steps = options
+            .checkpoint_every_steps
+            .is_some_and(|n| sim.step >= last_checkpoint.0 + n);
+        let due_time = options
+            .checkpoint_every_minutes
+            .is_some_and(|m| last_checkpoint.1.elapsed().as_secs_f64() >= 60.0 * m);
+        if due_steps || due_time {
+            let state = LoopState {
+                next_snapshot,
+                next_history: next_history.to_bits(),
+                max_kinetic: max_kinetic.to_bits(),
+                e0: e0.to_bits(),
+                snapshots: snapshots
+                    .iter()
+                    .map(|s| (s.time.to_bits(), s.file.clone()))
+                    .collect(),
+                last_fragments: last_fragments.clone(),
+                wall_before: wall_before + started.elapsed().as_secs_f64(),
+                history: history.text().to_string(),
+                visar: visar.iter().map(|v| v.text().to_string()).collect(),
+            };
+            write_checkpoint(out_dir, &state, &sim.checkpoint())?;
+            last_checkpoint = (sim.step, Instant::now());
         }
         let target = [
             snapshot_times.get(next_snapshot).cloned().unwrap_or(t_end),
@@ -243,14 +343,18 @@ fn run_dim<const D: usize>(
     }
     bar.finish_and_clear();
     if failure.is_some() {
-        record_history(&sim, &mut history, &mut max_kinetic);
+        record_history(&sim, &mut history, &mut visar, &mut max_kinetic);
     }
     history.write(&out_dir.join("history.csv"))?;
     for (p, trace) in probes.iter().zip(&visar) {
         trace.write(&out_dir.join(format!("visar_{}.csv", p.name)))?;
     }
 
-    let wall = started.elapsed().as_secs_f64();
+    let wall = wall_before + started.elapsed().as_secs_f64();
+    if failure.is_none() {
+        // A finished run needs no checkpoint; a failed one keeps it for inspection.
+        let _ = std::fs::remove_file(out_dir.join("checkpoint.bin"));
+    }
     let threads = rayon::current_num_threads();
     let n = sim.state.len();
     let pss = n as f64 * sim.step as f64 / wall.max(1e-9);
@@ -310,6 +414,14 @@ fn run_dim<const D: usize>(
         serde_json::to_value(&case.materials).unwrap_or_default(),
     );
     put("case_file", case.path.display().to_string().into());
+    // The numbers the case's [validation] table states (e.g. the flyer plate's
+    // `impact_velocity`) also at the top level, never over a field recorded above.
+    for (k, v) in spec.validation.iter().flatten() {
+        let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+        if let (Some(x), false) = (x, extra.contains_key(k)) {
+            extra.insert(k.clone(), x.into());
+        }
+    }
     let summary = RunSummary {
         case: spec.case.name.clone(),
         dimension: D as u32,

@@ -5,6 +5,7 @@
 //! given a [`scene::Scene`] and advanced by [`simulation::Simulation::step`].
 
 pub mod boundary;
+pub mod checkpoint;
 pub mod damage;
 pub mod flaws;
 pub mod fragments;

@@ -513,7 +513,9 @@ impl<const D: usize> Simulation<D> {
             let tension = crate::damage::max_principal_stress(&sigma, out_of_plane);
             let strain = match options.failure_strain {
                 crate::damage::FailureStrain::Stress => tension / young,
-                crate::damage::FailureStrain::PseudoPlastic if tension > 0.0 => tension / young + plastic[i],
+                crate::damage::FailureStrain::PseudoPlastic if tension > 0.0 => {
+                    tension / young + plastic[i]
+                }
                 crate::damage::FailureStrain::PseudoPlastic => tension / young,
             };
             let thresholds = flaws.of(id[i] as usize);
@@ -532,6 +534,25 @@ impl<const D: usize> Simulation<D> {
                 dt,
             );
         });
+    }
+
+    pub(crate) fn integrator_state(&self) -> (TimeStepVote, f64) {
+        (self.next_dt.clone(), self.boundary_power)
+    }
+
+    pub(crate) fn derivatives_slice(&self) -> &[Derivative<D>] {
+        &self.derivatives
+    }
+
+    pub(crate) fn set_integrator_state(
+        &mut self,
+        derivatives: Vec<Derivative<D>>,
+        next_dt: TimeStepVote,
+        power: f64,
+    ) {
+        self.derivatives = derivatives;
+        self.next_dt = next_dt;
+        self.boundary_power = power;
     }
 
     /// Smallest distance between two particles (ghosts excluded) at the last

@@ -1,0 +1,276 @@
+//! Checkpoints: everything a run needs to continue bit for bit — the particle state,
+//! the derivatives the next kick uses, the clock and the boundary work — as
+//! little-endian binary. Scene, materials and flaws are rebuilt from the case.
+
+use crate::physics::{Derivative, TimeStepVote};
+use crate::simulation::{Simulation, SolverError};
+use crate::state::ParticleState;
+use crate::tensor::{Tensor, Vector};
+
+const MAGIC: &[u8; 8] = b"SHATCK01";
+
+struct Writer(Vec<u8>);
+
+impl Writer {
+    fn f(&mut self, x: f64) {
+        self.0.extend_from_slice(&x.to_le_bytes());
+    }
+    fn u(&mut self, x: u64) {
+        self.0.extend_from_slice(&x.to_le_bytes());
+    }
+    fn fs(&mut self, xs: &[f64]) {
+        self.u(xs.len() as u64);
+        xs.iter().for_each(|&x| self.f(x));
+    }
+    fn vectors<const D: usize>(&mut self, vs: &[Vector<D>]) {
+        self.u(vs.len() as u64);
+        vs.iter().for_each(|v| v.iter().for_each(|&x| self.f(x)));
+    }
+    fn tensors<const D: usize>(&mut self, ts: &[Tensor<D>]) {
+        self.u(ts.len() as u64);
+        ts.iter().for_each(|t| t.iter().for_each(|&x| self.f(x)));
+    }
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], SolverError> {
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or_else(|| SolverError::Scene("checkpoint is truncated".into()))?;
+        let s = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn f(&mut self) -> Result<f64, SolverError> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn u(&mut self) -> Result<u64, SolverError> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn len(&mut self, expected: usize) -> Result<usize, SolverError> {
+        let n = self.u()? as usize;
+        if n != expected {
+            return Err(SolverError::Scene(format!(
+                "checkpoint holds {n} particles, the case builds {expected}"
+            )));
+        }
+        Ok(n)
+    }
+    fn fs(&mut self, expected: usize) -> Result<Vec<f64>, SolverError> {
+        let n = self.len(expected)?;
+        (0..n).map(|_| self.f()).collect()
+    }
+    fn vectors<const D: usize>(&mut self, expected: usize) -> Result<Vec<Vector<D>>, SolverError> {
+        let n = self.len(expected)?;
+        (0..n)
+            .map(|_| {
+                let mut v = Vector::<D>::zeros();
+                for k in 0..D {
+                    v[k] = self.f()?;
+                }
+                Ok(v)
+            })
+            .collect()
+    }
+    fn tensors<const D: usize>(&mut self, expected: usize) -> Result<Vec<Tensor<D>>, SolverError> {
+        let n = self.len(expected)?;
+        (0..n)
+            .map(|_| {
+                let mut t = Tensor::<D>::zeros();
+                for x in t.iter_mut() {
+                    *x = self.f()?;
+                }
+                Ok(t)
+            })
+            .collect()
+    }
+}
+
+impl<const D: usize> Simulation<D> {
+    /// The run's dynamic state as bytes.
+    pub fn checkpoint(&self) -> Vec<u8> {
+        let mut w = Writer(MAGIC.to_vec());
+        let s = &self.state;
+        w.u(D as u64);
+        w.u(s.len() as u64);
+        w.f(self.time);
+        w.u(self.step);
+        w.f(self.boundary_work);
+        w.f(self.initial_dt);
+        let (next_dt, power) = self.integrator_state();
+        w.f(next_dt.dt);
+        w.u(next_dt.particle as u64);
+        w.f(power);
+        w.vectors(&s.position);
+        w.vectors(&s.velocity);
+        w.fs(&s.mass);
+        w.fs(&s.density);
+        w.fs(&s.specific_internal_energy);
+        w.fs(&s.smoothing_length);
+        w.tensors(&s.deviatoric_stress);
+        w.fs(&s.plastic_strain);
+        w.fs(&s.damage);
+        let d = self.derivatives_slice();
+        w.vectors(&d.iter().map(|x| x.acceleration).collect::<Vec<_>>());
+        w.fs(&d.iter().map(|x| x.density_rate).collect::<Vec<_>>());
+        w.fs(&d.iter().map(|x| x.energy_rate).collect::<Vec<_>>());
+        w.tensors(&d.iter().map(|x| x.stress_rate).collect::<Vec<_>>());
+        w.vectors(&d.iter().map(|x| x.xsph).collect::<Vec<_>>());
+        w.fs(&d.iter().map(|x| x.max_mu).collect::<Vec<_>>());
+        w.0
+    }
+
+    /// Continues a run from `bytes` on the scene its case builds (same particles in
+    /// the same order; material ids, motions and flaws come from the scene).
+    pub fn restore(scene: crate::scene::Scene<D>, bytes: &[u8]) -> Result<Self, SolverError> {
+        let mut sim = Simulation::new(scene)?;
+        let mut r = Reader { bytes, at: 0 };
+        if r.take(8)? != MAGIC {
+            return Err(SolverError::Scene(
+                "not a shatter checkpoint (bad magic)".into(),
+            ));
+        }
+        if r.u()? != D as u64 {
+            return Err(SolverError::Scene("checkpoint of another dimension".into()));
+        }
+        let n = sim.state.len();
+        r.len(n)?;
+        sim.time = r.f()?;
+        sim.step = r.u()?;
+        sim.boundary_work = r.f()?;
+        sim.initial_dt = r.f()?;
+        let dt = r.f()?;
+        let particle = r.u()? as usize;
+        let power = r.f()?;
+        let s: &mut ParticleState<D> = &mut sim.state;
+        s.position = r.vectors(n)?;
+        s.velocity = r.vectors(n)?;
+        s.mass = r.fs(n)?;
+        s.density = r.fs(n)?;
+        s.specific_internal_energy = r.fs(n)?;
+        s.smoothing_length = r.fs(n)?;
+        s.deviatoric_stress = r.tensors(n)?;
+        s.plastic_strain = r.fs(n)?;
+        s.damage = r.fs(n)?;
+        let acceleration = r.vectors::<D>(n)?;
+        let density_rate = r.fs(n)?;
+        let energy_rate = r.fs(n)?;
+        let stress_rate = r.tensors::<D>(n)?;
+        let xsph = r.vectors::<D>(n)?;
+        let max_mu = r.fs(n)?;
+        let derivatives = (0..n)
+            .map(|i| Derivative {
+                acceleration: acceleration[i],
+                density_rate: density_rate[i],
+                energy_rate: energy_rate[i],
+                stress_rate: stress_rate[i],
+                xsph: xsph[i],
+                max_mu: max_mu[i],
+                ..Default::default()
+            })
+            .collect();
+        sim.set_integrator_state(
+            derivatives,
+            TimeStepVote {
+                dt,
+                package: "checkpoint",
+                particle,
+            },
+            power,
+        );
+        Ok(sim)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::Kernel;
+    use crate::material::{Eos, Material, Strength};
+    use crate::scene::{ArtificialViscosity, DensityUpdate, MonitorOptions, Package, Scene};
+
+    fn bar() -> Scene<1> {
+        let mut p = ParticleState::<1>::default();
+        for i in 0..200 {
+            let x = (i as f64 + 0.5) * 0.005;
+            let v = if x < 0.5 { 10.0 } else { -10.0 };
+            p.push(
+                Vector::<1>::new(x),
+                Vector::<1>::new(v),
+                7900.0 * 0.005,
+                7900.0,
+                0.0,
+                0.0065,
+                0,
+            );
+        }
+        Scene {
+            particles: p,
+            materials: vec![Material {
+                name: "linear".into(),
+                eos: Eos::Linear {
+                    rho0: 7900.0,
+                    bulk_modulus: 160e9,
+                },
+                strength: Strength::ElasticPlastic {
+                    shear_modulus: 77e9,
+                    yield_stress: 3e8,
+                },
+            }],
+            packages: vec![
+                Package::Hydro {
+                    density: DensityUpdate::Continuity,
+                },
+                Package::DeviatoricStress,
+                Package::Plasticity,
+                Package::ArtificialViscosity(ArtificialViscosity::default()),
+            ],
+            kernel: Kernel::CubicSpline,
+            h_over_spacing: 1.3,
+            cfl: 0.3,
+            motions: vec![],
+            mirrors: vec![],
+            monitor: MonitorOptions::default(),
+            flaws: None,
+        }
+    }
+
+    #[test]
+    fn a_restored_run_continues_bit_for_bit() {
+        let mut straight = Simulation::new(bar()).unwrap();
+        for _ in 0..60 {
+            straight.step(f64::INFINITY).unwrap();
+        }
+        let mut first = Simulation::new(bar()).unwrap();
+        for _ in 0..25 {
+            first.step(f64::INFINITY).unwrap();
+        }
+        let bytes = first.checkpoint();
+        drop(first);
+        let mut resumed = Simulation::restore(bar(), &bytes).unwrap();
+        for _ in 25..60 {
+            resumed.step(f64::INFINITY).unwrap();
+        }
+        assert_eq!(resumed.time.to_bits(), straight.time.to_bits());
+        assert_eq!(resumed.state, straight.state);
+        assert_eq!(
+            resumed.boundary_work.to_bits(),
+            straight.boundary_work.to_bits()
+        );
+    }
+
+    #[test]
+    fn a_truncated_checkpoint_is_refused() {
+        let sim = Simulation::new(bar()).unwrap();
+        let bytes = sim.checkpoint();
+        assert!(Simulation::restore(bar(), &bytes[..bytes.len() / 2]).is_err());
+        assert!(Simulation::restore(bar(), b"garbage!").is_err());
+    }
+}
