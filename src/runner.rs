@@ -224,6 +224,8 @@ fn run_dim<const D: usize>(
     }
     let e0 = e0;
     let mut last_checkpoint = (sim.step, Instant::now());
+    let mut min_dt = f64::INFINITY;
+    let mut max_energy_error: f64 = 0.0;
 
     let bar = if options.progress {
         let b = ProgressBar::new(1000);
@@ -269,6 +271,7 @@ fn run_dim<const D: usize>(
             trace.row(&[sim.time, p.sample(&sim.state)]);
         }
         history.row(&row);
+        err
     };
 
     let mut failure = None;
@@ -291,7 +294,8 @@ fn run_dim<const D: usize>(
             next_snapshot += 1;
         }
         if next_history <= sim.time + eps {
-            record_history(&sim, &mut history, &mut visar, &mut max_kinetic);
+            max_energy_error = max_energy_error
+                .max(record_history(&sim, &mut history, &mut visar, &mut max_kinetic).abs());
             next_history += history_dt;
         }
         if sim.time >= t_end - eps {
@@ -328,6 +332,8 @@ fn run_dim<const D: usize>(
         ]
         .into_iter()
         .fold(f64::INFINITY, f64::min);
+        // The physics' own step, before any cut to land on an output time.
+        min_dt = min_dt.min(sim.proposed_dt());
         match sim.step(target - sim.time) {
             Ok(_) => {}
             Err(e) => {
@@ -343,7 +349,8 @@ fn run_dim<const D: usize>(
     }
     bar.finish_and_clear();
     if failure.is_some() {
-        record_history(&sim, &mut history, &mut visar, &mut max_kinetic);
+        max_energy_error = max_energy_error
+            .max(record_history(&sim, &mut history, &mut visar, &mut max_kinetic).abs());
     }
     history.write(&out_dir.join("history.csv"))?;
     for (p, trace) in probes.iter().zip(&visar) {
@@ -375,6 +382,15 @@ fn run_dim<const D: usize>(
     );
     put("error", failure.as_ref().map(|f| f.to_string()).into());
     put("time_reached", sim.time.into());
+    put(
+        "monitor",
+        serde_json::json!({
+            "outcome": failure.as_ref().map_or("completed", |f| f.kind()),
+            "min_dt_over_initial": min_dt / sim.initial_dt,
+            "max_energy_error": max_energy_error,
+            "warnings": sim.warnings.iter().map(|w| serde_json::json!({"kind": w.kind, "first": w.first, "count": w.count})).collect::<Vec<_>>(),
+        }),
+    );
     put("end_time", t_end.into());
     put(
         "particle_steps_per_second_per_core",

@@ -119,3 +119,63 @@ fn unwritable_output_directory_is_refused_before_the_run() {
         "{stderr}"
     );
 }
+
+/// The stability monitor stops a run whose energy drifts past its limit, naming the
+/// step and the drift, and records the outcome; in warn mode the run goes on and
+/// the warning is recorded (issue 8).
+#[test]
+fn energy_drift_stops_the_run_or_warns_by_option() {
+    let base = scratch("faults-monitor");
+    let stop = base.join("stop");
+    let out = shatter()
+        .args([
+            "run",
+            "sod",
+            "--quiet",
+            "--set",
+            "numerics.max_energy_drift=1e-14",
+            "--out",
+        ])
+        .arg(&stop)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("energy drifted") && stderr.contains("step "),
+        "{stderr}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(stop.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"], "failed");
+    assert_eq!(summary["monitor"]["outcome"], "energy_drift");
+    assert!(summary["time_reached"].as_f64().unwrap() < summary["end_time"].as_f64().unwrap());
+
+    let warn = base.join("warn");
+    let out = shatter()
+        .args([
+            "run",
+            "sod",
+            "--quiet",
+            "--set",
+            "numerics.max_energy_drift=1e-14",
+            "--set",
+            "numerics.monitor=\"warn\"",
+            "--out",
+        ])
+        .arg(&warn)
+        .output()
+        .unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(warn.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["outcome"],
+        "completed",
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let warnings = summary["monitor"]["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1);
+    assert_eq!(warnings[0]["kind"], "energy_drift");
+    assert!(warnings[0]["count"].as_u64().unwrap() > 1);
+}

@@ -385,6 +385,12 @@ pub fn build_scene<const D: usize>(case: &LoadedCase) -> Scene<D> {
         mirrors,
         monitor: solver::MonitorOptions {
             min_dt_fraction: spec.numerics.min_dt_fraction,
+            max_energy_drift: spec.numerics.max_energy_drift,
+            check_density_bounds: true,
+            action: match spec.numerics.monitor {
+                MonitorName::Stop => solver::scene::MonitorAction::Stop,
+                MonitorName::Warn => solver::scene::MonitorAction::Warn,
+            },
         },
     }
 }

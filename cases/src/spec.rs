@@ -93,6 +93,24 @@ pub struct NumericsSpec {
     /// Stop the run when dt falls below this fraction of the first dt.
     #[serde(default = "default_min_dt")]
     pub min_dt_fraction: f64,
+    /// Stop the run when |E - E0 - W| exceeds this fraction of the energy scale.
+    #[serde(default = "default_max_drift")]
+    pub max_energy_drift: f64,
+    /// What the stability monitor does at a crossed limit (NaN always stops).
+    #[serde(default)]
+    pub monitor: MonitorName,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MonitorName {
+    #[default]
+    Stop,
+    Warn,
+}
+
+fn default_max_drift() -> f64 {
+    0.05
 }
 
 fn default_kernel() -> KernelName {
@@ -115,6 +133,8 @@ impl Default for NumericsSpec {
             h_over_spacing: default_eta(),
             cfl: default_cfl(),
             min_dt_fraction: default_min_dt(),
+            max_energy_drift: default_max_drift(),
+            monitor: MonitorName::Stop,
         }
     }
 }

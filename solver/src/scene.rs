@@ -106,17 +106,33 @@ pub struct MirrorPlane<const D: usize> {
     pub normal: Vector<D>,
 }
 
+/// What the stability monitor does when a limit is crossed (NaN/Inf always stops).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MonitorAction {
+    Stop,
+    /// Record a warning (the first of each kind, with a count) and go on.
+    Warn,
+}
+
 /// Limits of the stability monitor.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MonitorOptions {
     /// Stop when dt falls below this fraction of the first step's dt.
     pub min_dt_fraction: f64,
+    /// Stop when |E - E0 - W_boundary| exceeds this fraction of the energy scale.
+    pub max_energy_drift: f64,
+    /// Stop when ρ/ρ0 leaves the EOS's compression bounds.
+    pub check_density_bounds: bool,
+    pub action: MonitorAction,
 }
 
 impl Default for MonitorOptions {
     fn default() -> Self {
         MonitorOptions {
             min_dt_fraction: 1e-4,
+            max_energy_drift: 0.05,
+            check_density_bounds: true,
+            action: MonitorAction::Stop,
         }
     }
 }

@@ -38,8 +38,51 @@ pub enum SolverError {
         particle: u32,
         position: Vec<f64>,
     },
+    #[error(
+        "step {step} (t = {time:.6e} s): density of particle {particle} is {ratio:.4} ρ0, outside the EOS bounds [{min}, {max}] of material {material}, at position {position:?}"
+    )]
+    OutsideEosBounds {
+        step: u64,
+        time: f64,
+        particle: u32,
+        ratio: f64,
+        min: f64,
+        max: f64,
+        position: Vec<f64>,
+        material: String,
+    },
+    #[error(
+        "step {step} (t = {time:.6e} s): energy drifted by {drift:.3e} of its scale, above the limit {limit:.1e} (|E - E0 - W_boundary| / E_scale)"
+    )]
+    EnergyDrift {
+        step: u64,
+        time: f64,
+        drift: f64,
+        limit: f64,
+    },
     #[error("scene: {0}")]
     Scene(String),
+}
+
+impl SolverError {
+    /// A short name of the failure, for tables and grouping.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            SolverError::NonFinite { .. } => "non_finite",
+            SolverError::TimeStepCollapse { .. } => "time_step_collapse",
+            SolverError::OutsideEosBounds { .. } => "outside_eos_bounds",
+            SolverError::EnergyDrift { .. } => "energy_drift",
+            SolverError::Scene(_) => "scene",
+        }
+    }
+}
+
+/// A limit crossed in `Warn` mode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MonitorWarning {
+    pub kind: &'static str,
+    pub first: String,
+    pub count: u64,
 }
 
 /// Energy of the particles and the work boundaries have done on them (J, per unit
@@ -76,6 +119,11 @@ pub struct Simulation<const D: usize> {
     neighbours: NeighbourList,
     next_dt: TimeStepVote,
     boundary_power: f64,
+    initial_energy: f64,
+    max_kinetic: f64,
+    /// Warnings of the stability monitor in `Warn` mode: the first message of each
+    /// kind and how often that kind occurred.
+    pub warnings: Vec<MonitorWarning>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -144,12 +192,18 @@ impl<const D: usize> Simulation<D> {
                 particle: 0,
             },
             boundary_power: 0.0,
+            initial_energy: 0.0,
+            max_kinetic: 0.0,
+            warnings: Vec::new(),
         };
         let mut current = std::mem::take(&mut sim.state);
         sim.evaluate(&mut current);
         sim.state = current;
         sim.boundary_power = sim.held_power(&sim.state);
         sim.initial_dt = sim.next_dt.dt;
+        let e = sim.energy();
+        sim.initial_energy = e.total();
+        sim.max_kinetic = e.kinetic;
         sim.check_finite(&sim.state)?;
         Ok(sim)
     }
@@ -192,16 +246,23 @@ impl<const D: usize> Simulation<D> {
         let floor = self.scene.monitor.min_dt_fraction * self.initial_dt;
         if dt < floor && dt < dt_max {
             let p = vote.particle;
-            return Err(SolverError::TimeStepCollapse {
-                step: self.step,
-                time: self.time,
-                dt,
-                floor,
-                package: vote.package,
-                particle: self.state.id[p],
-                position: self.state.position[p].iter().cloned().collect(),
-            });
+            return self
+                .flag(SolverError::TimeStepCollapse {
+                    step: self.step,
+                    time: self.time,
+                    dt,
+                    floor,
+                    package: vote.package,
+                    particle: self.state.id[p],
+                    position: self.state.position[p].iter().cloned().collect(),
+                })
+                .map(|_| 0.0)
+                .and_then(|_| self.advance(vote, dt));
         }
+        self.advance(vote, dt)
+    }
+
+    fn advance(&mut self, vote: TimeStepVote, dt: f64) -> Result<f64, SolverError> {
         let half = 0.5 * dt;
         let physics = self.physics.clone();
         let motions = self.scene.motions.clone();
@@ -289,6 +350,7 @@ impl<const D: usize> Simulation<D> {
         self.step += 1;
         self.last_vote = TimeStepVote { dt, ..vote };
         self.check_finite(&self.state)?;
+        self.check_limits()?;
         Ok(dt)
     }
 
@@ -434,6 +496,73 @@ impl<const D: usize> Simulation<D> {
         vote
     }
 
+    /// In `Stop` mode returns the error; in `Warn` mode records it and goes on.
+    fn flag(&mut self, e: SolverError) -> Result<(), SolverError> {
+        match self.scene.monitor.action {
+            crate::scene::MonitorAction::Stop => Err(e),
+            crate::scene::MonitorAction::Warn => {
+                let kind = e.kind();
+                match self.warnings.iter_mut().find(|w| w.kind == kind) {
+                    Some(w) => w.count += 1,
+                    None => self.warnings.push(MonitorWarning {
+                        kind,
+                        first: e.to_string(),
+                        count: 1,
+                    }),
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// Energy drift and EOS density bounds.
+    fn check_limits(&mut self) -> Result<(), SolverError> {
+        let e = self.energy();
+        self.max_kinetic = self.max_kinetic.max(e.kinetic);
+        let scale = {
+            let s = self.initial_energy.abs().max(e.boundary_work.abs());
+            if s > 0.0 {
+                s
+            } else {
+                self.max_kinetic.max(f64::MIN_POSITIVE)
+            }
+        };
+        let drift = (e.total() - self.initial_energy - e.boundary_work).abs() / scale;
+        if drift > self.scene.monitor.max_energy_drift {
+            self.flag(SolverError::EnergyDrift {
+                step: self.step,
+                time: self.time,
+                drift,
+                limit: self.scene.monitor.max_energy_drift,
+            })?;
+        }
+        if self.scene.monitor.check_density_bounds {
+            let s = &self.state;
+            let outside = (0..s.len()).find_map(|i| {
+                let mat = &self.scene.materials[s.material[i] as usize];
+                let (lo, hi) = mat.eos.compression_bounds()?;
+                let ratio = s.density[i] / mat.eos.reference_density()?;
+                // Damaged material opens cracks: its density falls without limit while
+                // its tension is gone, so only intact material is held to η_min.
+                let too_low = ratio < lo && s.damage[i] < 0.5;
+                (too_low || ratio > hi).then(|| SolverError::OutsideEosBounds {
+                    step: self.step,
+                    time: self.time,
+                    particle: s.id[i],
+                    ratio,
+                    min: lo,
+                    max: hi,
+                    position: s.position[i].iter().cloned().collect(),
+                    material: mat.name.clone(),
+                })
+            });
+            if let Some(e) = outside {
+                self.flag(e)?;
+            }
+        }
+        Ok(())
+    }
+
     fn check_finite(&self, s: &ParticleState<D>) -> Result<(), SolverError> {
         let fail = |i: usize, field: &'static str, value: f64| SolverError::NonFinite {
             step: self.step,
@@ -570,5 +699,74 @@ impl<const D: usize> Simulation<D> {
                     .fold(f64::INFINITY, f64::min)
             })
             .reduce(|| f64::INFINITY, f64::min)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::Kernel;
+    use crate::material::{Eos, Material, Strength};
+    use crate::scene::{DensityUpdate, MonitorOptions, Package};
+
+    fn gas(n: usize) -> Scene<1> {
+        let mut p = ParticleState::<1>::default();
+        for i in 0..n {
+            p.push(
+                Vector::<1>::new(i as f64 * 0.01),
+                Vector::<1>::zeros(),
+                0.01,
+                1.0,
+                2.5,
+                0.013,
+                0,
+            );
+        }
+        Scene {
+            particles: p,
+            materials: vec![Material {
+                name: "gas".into(),
+                eos: Eos::IdealGas { gamma: 1.4 },
+                strength: Strength::None,
+            }],
+            packages: vec![Package::Hydro {
+                density: DensityUpdate::Continuity,
+            }],
+            kernel: Kernel::CubicSpline,
+            h_over_spacing: 1.3,
+            cfl: 0.3,
+            motions: vec![],
+            mirrors: vec![],
+            monitor: MonitorOptions::default(),
+            flaws: None,
+        }
+    }
+
+    #[test]
+    fn a_nan_stops_the_run_naming_step_particle_and_field() {
+        let mut scene = gas(50);
+        scene.particles.velocity[17][0] = f64::NAN;
+        // The NaN is caught before the first step, at set-up.
+        match Simulation::new(scene) {
+            Err(SolverError::NonFinite {
+                particle,
+                field,
+                step,
+                ..
+            }) => {
+                assert_eq!((particle, step), (17, 0));
+                assert!(field == "velocity" || field == "position", "{field}");
+            }
+            other => panic!("expected a NonFinite error, got {:?}", other.map(|_| ())),
+        }
+        let mut sim = Simulation::new(gas(50)).unwrap();
+        sim.step(f64::INFINITY).unwrap();
+        sim.state.specific_internal_energy[5] = f64::INFINITY;
+        let err = sim.step(f64::INFINITY).unwrap_err();
+        let text = err.to_string();
+        assert!(
+            text.contains("step 2") && text.contains("particle") && text.contains("field"),
+            "{text}"
+        );
     }
 }
