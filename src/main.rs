@@ -40,6 +40,15 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Write a checkpoint every N steps.
+        #[arg(long, value_name = "N")]
+        checkpoint_every: Option<u64>,
+        /// Write a checkpoint every M minutes of wall time.
+        #[arg(long, value_name = "M")]
+        checkpoint_minutes: Option<f64>,
+        /// Continue from the checkpoint in the output directory, if there is one.
+        #[arg(long)]
+        resume: bool,
     },
     /// List the case catalogue.
     List,
@@ -113,6 +122,9 @@ fn main() -> ExitCode {
             out,
             tier,
             quiet,
+            checkpoint_every,
+            checkpoint_minutes,
+            resume,
         }) => {
             let path = resolve_case_path(&case);
             let loaded = match load_case(&path, tier.as_deref(), &set) {
@@ -123,7 +135,16 @@ fn main() -> ExitCode {
                 }
             };
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&loaded.spec.case.name));
-            let outcome = match run_case(&loaded, &dir, &RunOptions { progress: !quiet }) {
+            let outcome = match run_case(
+                &loaded,
+                &dir,
+                &RunOptions {
+                    progress: !quiet,
+                    checkpoint_every_steps: checkpoint_every,
+                    checkpoint_every_minutes: checkpoint_minutes,
+                    resume,
+                },
+            ) {
                 Ok(o) => o,
                 Err(e) => {
                     eprintln!("error: {e}");

@@ -121,7 +121,7 @@ pub fn write_report(run_dirs: &[PathBuf], out: &Path) -> Result<ReportOutcome, R
         if let Some(e) = &r.error {
             rows.push(CheckRow {
                 case: r.label.clone(),
-                name: "run.record_readable".into(),
+                name: "run.record_checked".into(),
                 value: f64::NAN,
                 reference: 1.0,
                 tolerance: 0.0,
@@ -228,7 +228,10 @@ fn run_row(r: &Run) -> Vec<String> {
     let Some(s) = &r.summary else {
         let mut row = vec![r.label.clone()];
         row.extend(std::iter::repeat_n("–".to_string(), 8));
-        row.push(format!("unreadable: {}", r.error.clone().unwrap_or_default()));
+        row.push(format!(
+            "unreadable: {}",
+            r.error.clone().unwrap_or_default()
+        ));
         return row;
     };
     let per_core = extra_f64(s, "particle_steps_per_second_per_core")
@@ -299,20 +302,18 @@ fn provenance(page: &mut Report, runs: &[Run]) {
         })
         .collect();
     page.provenance("worker threads per run", threads.join("; "));
-    let cases: Vec<String> = runs
-        .iter()
-        .filter_map(|r| {
-            r.summary.as_ref().map(|s| {
+    for r in runs {
+        if let Some(s) = &r.summary {
+            page.provenance(
+                format!("case file, {}", r.label),
                 format!(
-                    "{}: {} (as run: {})",
-                    r.label,
+                    "{} (as run, after tier and --set: {})",
                     extra_str(s, "case_file").unwrap_or("unknown"),
                     r.dir.join("case.toml").display()
-                )
-            })
-        })
-        .collect();
-    page.provenance("case files", cases.join("; "));
+                ),
+            );
+        }
+    }
     page.provenance(
         "run directories",
         runs.iter()
@@ -509,7 +510,11 @@ fn run_section(page: &mut Report, ctx: &mut Ctx, run: &Run) {
     if let Some(e) = &run.error {
         page.text(format!("The checks could not be computed: {e}."));
     }
-    page.table("Parameters", &["quantity", "value"], &parameter_rows(run, s));
+    page.table(
+        "Parameters",
+        &["quantity", "value"],
+        &parameter_rows(run, s),
+    );
 
     let t_end = extra_f64(s, "end_time")
         .or_else(|| spec_ptr(s, "/time/end").and_then(Value::as_f64))
@@ -742,9 +747,7 @@ fn profiles_1d(
         let (unit, factor) = match col {
             "rho" => ("kg/m³", 1.0),
             "vx" => ("m/s", 1.0),
-            _ => stress_unit(
-                max_abs(v).max(reference_values.map_or(0.0, |(_, r)| max_abs(r))),
-            ),
+            _ => stress_unit(max_abs(v).max(reference_values.map_or(0.0, |(_, r)| max_abs(r)))),
         };
         let vs = scaled(v, factor);
         let rs = reference_values.map(|(_, r)| scaled(r, factor));
@@ -804,7 +807,10 @@ fn field_maps_2d(
     tu: (&str, f64),
 ) {
     let (Some(x), Some(y)) = (snap.column("x"), snap.column("y")) else {
-        ctx.note_skip(page, format!("{}: snapshot has no x, y columns.", run.label));
+        ctx.note_skip(
+            page,
+            format!("{}: snapshot has no x, y columns.", run.label),
+        );
         return;
     };
     let (rx, ry) = (range(x), range(y));
@@ -812,9 +818,23 @@ fn field_maps_2d(
     let lu = length_unit(ex.max(ey));
     // Equal aspect: size the figure to the body so the map fills it.
     let aspect = if ex > 0.0 { ey / ex } else { 1.0 };
-    let height = (170.0 + 700.0 * aspect).clamp(380.0, 900.0) as u32;
+    // A slender body at equal aspect would be a thin strip with a squashed colour
+    // bar: below 1:5 the vertical axis is stretched (and the caption says so).
+    let slender = aspect < 0.2;
+    let height = if slender {
+        460
+    } else {
+        (170.0 + 700.0 * aspect).clamp(380.0, 900.0) as u32
+    };
     let width = if aspect > 1.2 { 800 } else { 1000 };
-    let spacing = extra_f64(s, "spacing");
+    // Squares 6 % larger than the initial spacing, so that a stretched lattice does
+    // not show rounding gaps between columns; an open crack is wider than that.
+    let spacing = extra_f64(s, "spacing").map(|d| 1.06 * d);
+    let not_to_scale = if slender {
+        " Vertical axis stretched (not to scale)."
+    } else {
+        ""
+    };
     page.text(format!(
         "Particle maps at the last snapshot, {} ({} particles; each drawn as a square of the \
          initial spacing).",
@@ -826,10 +846,17 @@ fn field_maps_2d(
         f.length_unit = lu;
         f.size = (width, height);
         f.particle_spacing = spacing;
+        f.equal_aspect = !slender;
         f
     };
-    let mut maps: Vec<(String, String, Vec<f64>, Colormap, Option<(f64, f64)>, String)> =
-        Vec::new();
+    let mut maps: Vec<(
+        String,
+        String,
+        Vec<f64>,
+        Colormap,
+        Option<(f64, f64)>,
+        String,
+    )> = Vec::new();
     if let Some(rho) = snap.column("rho") {
         maps.push((
             "rho".into(),
@@ -930,14 +957,21 @@ fn field_maps_2d(
             page,
             spec.size,
             format!("{}_map_{col}.png", run.label),
-            format!("{}: {what}, {}.", run.label, fmt_time(t, tu)),
+            format!("{}: {what}, {}.{not_to_scale}", run.label, fmt_time(t, tu)),
             |p| render_field_map(p, &spec, x, y, &values, None),
         );
     }
     // Intact material only: the fragments, coloured by their axial velocity.
     if let (Some(d), Some(vx)) = (damage, snap.column("vx")) {
-        if d.iter().any(|&v| v > 0.0) {
-            let threshold = shatter_solver::fragments::DEFAULT_DAMAGE_THRESHOLD;
+        let threshold = shatter_solver::fragments::DEFAULT_DAMAGE_THRESHOLD;
+        if d.iter().any(|&v| v > 0.0) && !d.iter().any(|&v| v >= threshold) {
+            page.text(format!(
+                "{}: no particle has reached damage D ≥ {threshold}; the map of intact \
+                 material would equal the vₓ map, so it is not drawn.",
+                run.label
+            ));
+        }
+        if d.iter().any(|&v| v >= threshold) {
             let mask: Vec<bool> = d.iter().map(|&v| v < threshold).collect();
             let intact = mask.iter().filter(|m| **m).count();
             let mut spec = base(
@@ -955,7 +989,8 @@ fn field_maps_2d(
                 format!("{}_map_intact.png", run.label),
                 format!(
                     "{}: only the particles with damage D < {threshold} ({intact} of {}), \
-                     coloured by vₓ; gaps are the cracks, each connected patch a fragment, {}.",
+                     coloured by vₓ; gaps are the cracks, each connected patch a fragment, {}.\
+                     {not_to_scale}",
                     run.label,
                     d.len(),
                     fmt_time(t, tu)
@@ -1196,12 +1231,25 @@ fn fragments(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
         }
         Err(_) => None,
     };
-    let spec = ChartSpec::new(
+    // At least a decade either side of the data and the marker, so a run with few
+    // fragments still shows its curve away from the frame.
+    let (lo, hi) = curves
+        .iter()
+        .flat_map(|(_, m)| m.iter().copied())
+        .chain(marker.as_ref().map(|(m, _)| *m))
+        .filter(|m| *m > 0.0 && m.is_finite())
+        .fold((f64::INFINITY, 0.0f64), |(a, b), m| (a.min(m), b.max(m)));
+    let mut spec = ChartSpec::new(
         format!("{}: cumulative fragment-mass distribution", run.label),
         format!("fragment mass m ({mu})"),
         "number of fragments N(≥ m)",
     )
     .size(1000, 680);
+    if hi > 0.0 {
+        let decade_lo = 10f64.powf((lo / 3.0).log10().floor());
+        let decade_hi = 10f64.powf((hi * 3.0).log10().ceil());
+        spec = spec.x_range(decade_lo, decade_hi);
+    }
     ctx.figure(
         page,
         spec.size,
@@ -1306,6 +1354,14 @@ fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
     let len = observed.len().max(expected.len()).max(2);
     observed.resize(len, 0.0);
     expected.resize(len, 0.0);
+    // Drop the far tail where fewer than 0.1 nodes are expected and none observed.
+    let last = (1..len)
+        .rev()
+        .find(|&c| observed[c] > 0.0 || expected[c] >= 0.1)
+        .unwrap_or(1);
+    let len = (last + 2).min(len).max(2);
+    observed.truncate(len);
+    expected.truncate(len);
     // Counts c = 1, 2, …: one bin per count, centred on it (no node holds 0 flaws).
     let edges: Vec<f64> = (1..=len).map(|c| c as f64 - 0.5).collect();
     let spec = ChartSpec::new(

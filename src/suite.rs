@@ -64,7 +64,14 @@ pub fn run_suite(cases: &[LoadedCase], out: &Path, progress: bool) -> Vec<SuiteE
                 n_particles: 0,
                 particle_steps_per_second: 0.0,
             };
-            match run_case(case, &dir, &RunOptions { progress }) {
+            match run_case(
+                case,
+                &dir,
+                &RunOptions {
+                    progress,
+                    ..Default::default()
+                },
+            ) {
                 Ok(outcome) => {
                     entry.wall_seconds = outcome.summary.wall_seconds;
                     entry.n_particles = outcome.summary.n_particles;

@@ -5,5 +5,8 @@
 mod bad_input;
 mod common;
 mod damage;
+mod disk;
+mod faults;
+mod flyer;
 mod report;
 mod verification;

@@ -43,7 +43,14 @@ fn img_sources(html: &str) -> Vec<String> {
 /// The page of `outcome` links exactly the figures it reports, each a PNG of its
 /// drawn size with non-background pixels, and lists every check of `dirs` with the
 /// right pass/fail count.
-fn assert_page_complete(dirs: &[PathBuf], outcome: &ReportOutcome, labels: &[String]) {
+/// `unchecked` runs recorded no checks because the checks could not be computed;
+/// the page lists each as one failed `run.record_checked` row.
+fn assert_page_complete(
+    dirs: &[PathBuf],
+    outcome: &ReportOutcome,
+    labels: &[String],
+    unchecked: usize,
+) {
     let html = std::fs::read_to_string(&outcome.index).unwrap();
     let out = outcome.index.parent().unwrap();
     let linked = img_sources(&html);
@@ -89,7 +96,7 @@ fn assert_page_complete(dirs: &[PathBuf], outcome: &ReportOutcome, labels: &[Str
         .collect();
     assert!(!checks.is_empty());
     let passed = checks.iter().filter(|(_, c)| c.passed).count();
-    let total = checks.len();
+    let total = checks.len() + unchecked;
     assert_eq!((outcome.passed, outcome.failed), (passed, total - passed));
     let summary = if passed == total {
         format!("All checks of this report: {total} of {total} passed")
@@ -117,9 +124,19 @@ fn assert_page_complete(dirs: &[PathBuf], outcome: &ReportOutcome, labels: &[Str
     for d in dirs {
         let s = read_summary(d).unwrap();
         let case_file = s.extra["case_file"].as_str().unwrap();
-        assert!(html.contains(&escape(case_file)), "provenance of {case_file}");
+        assert!(
+            html.contains(&escape(case_file)),
+            "provenance of {case_file}"
+        );
     }
-    for key in ["commit", "date", "machine", "processor", "threads"] {
+    for key in [
+        "commit",
+        "date",
+        "machine",
+        "processor",
+        "threads",
+        "case file",
+    ] {
         assert!(html.contains(key), "provenance lacks {key}");
     }
 }
@@ -129,7 +146,7 @@ fn assert_page_complete(dirs: &[PathBuf], outcome: &ReportOutcome, labels: &[Str
 #[test]
 fn report_of_two_runs_links_every_image_and_check() {
     let (dirs, outcome) = fixture();
-    assert_page_complete(dirs, outcome, &["sod".into(), "piston".into()]);
+    assert_page_complete(dirs, outcome, &["sod".into(), "piston".into()], 0);
     let names: Vec<String> = outcome
         .images
         .iter()
@@ -220,14 +237,16 @@ fn report_page_loads_every_image_in_chromium() {
     let (_, outcome) = fixture();
     let html = std::fs::read_to_string(&outcome.index).unwrap();
     // Lazy images below the fold would not load in a headless dump: load them all.
-    let probe = html.replace("loading=\"lazy\"", "loading=\"eager\"").replace(
-        "</body>",
-        "<script>window.addEventListener('load', function () {\n\
+    let probe = html
+        .replace("loading=\"lazy\"", "loading=\"eager\"")
+        .replace(
+            "</body>",
+            "<script>window.addEventListener('load', function () {\n\
          var imgs = Array.prototype.slice.call(document.images);\n\
          var ok = imgs.filter(function (i) { return i.complete && i.naturalWidth > 0; });\n\
          document.title = 'images-loaded ' + ok.length + ' of ' + imgs.length;\n\
          });</script>\n</body>",
-    );
+        );
     let dir = outcome.index.parent().unwrap();
     let page = dir.join("browser-probe.html");
     std::fs::write(&page, probe).unwrap();
@@ -252,6 +271,8 @@ fn quick_table(entries: &[SuiteEntry]) -> String {
     );
     for e in entries {
         if let Some(err) = &e.error {
+            // The scratch path differs between machines.
+            let err = err.replace(&e.dir.display().to_string(), "<run dir>");
             out.push_str(&format!("{:<18} {:<42} error: {err}\n", e.case, "run"));
         }
         for c in &e.checks {
@@ -282,7 +303,11 @@ fn report_of_quick_suite_and_its_check_table() {
     let dirs: Vec<PathBuf> = entries.iter().map(|e| e.dir.clone()).collect();
     let outcome = write_report(&dirs, &out.join("report")).expect("report is written");
     let labels: Vec<String> = entries.iter().map(|e| e.case.clone()).collect();
-    assert_page_complete(&dirs, &outcome, &labels);
+    let unchecked = entries
+        .iter()
+        .filter(|e| e.error.is_some() && e.checks.is_empty())
+        .count();
+    assert_page_complete(&dirs, &outcome, &labels, unchecked);
     let names: Vec<String> = outcome
         .images
         .iter()
@@ -290,7 +315,6 @@ fn report_of_quick_suite_and_its_check_table() {
         .collect();
     for expected in [
         "tensile_rod_map_damage.png",
-        "tensile_rod_map_intact.png",
         "tensile_rod_fragment_masses.png",
         "tensile_rod_weibull_thresholds.png",
         "tensile_rod_weibull_per_node.png",
@@ -299,4 +323,11 @@ fn report_of_quick_suite_and_its_check_table() {
     ] {
         assert!(names.iter().any(|n| n == expected), "no {expected}");
     }
+    // The intact-material map exists once some particle is damaged past 0.5.
+    let html = std::fs::read_to_string(&outcome.index).unwrap();
+    assert_ne!(
+        names.iter().any(|n| n == "tensile_rod_map_intact.png"),
+        html.contains("tensile_rod: no particle has reached damage"),
+        "intact-material map or the note why it is missing"
+    );
 }

@@ -522,13 +522,21 @@ where
     let steps: Vec<Vec<(f64, f64)>> = sorted
         .iter()
         .map(|v| {
-            let mut pts = Vec::with_capacity(2 * v.len());
+            let mut pts = Vec::with_capacity(2 * v.len() + 2);
+            // N(≥ m) is 0 above the heaviest fragment (the axis floor on a log axis)
+            // and the total count below the lightest, so even one fragment draws.
+            if let Some(&first) = v.first() {
+                pts.push((first.log10(), y.lo));
+            }
             for (k, &m) in v.iter().enumerate() {
                 let lm = m.log10();
                 if k > 0 {
                     pts.push((lm, (k as f64).log10()));
                 }
                 pts.push((lm, ((k + 1) as f64).log10()));
+            }
+            if !v.is_empty() {
+                pts.push((x.lo, (v.len() as f64).log10()));
             }
             pts
         })

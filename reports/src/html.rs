@@ -109,7 +109,7 @@ td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
 tr.pass td{background:#f0f9f0}
 tr.fail td{background:#fdeeee}
 td.verdict{font-weight:700;text-align:center}
-td.note{font-size:.85rem;color:#333;max-width:34ch}
+td.note{font-size:.85rem;color:#333;min-width:24ch}
 tr.pass td.verdict{color:#1b6e20}
 tr.fail td.verdict{color:#fff;background:#c62828}
 .summary{display:inline-block;margin:.3rem 0 .6rem;padding:.35rem .8rem;border-radius:4px;font-weight:600}

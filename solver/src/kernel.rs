@@ -78,18 +78,28 @@ impl Kernel {
         }
     }
 
+    /// h^dim without the generic powi call (the pair loop's hottest arithmetic).
+    #[inline]
+    fn h_pow(h: f64, dim: usize) -> f64 {
+        match dim {
+            1 => h,
+            2 => h * h,
+            _ => h * h * h,
+        }
+    }
+
     /// W(r, h) in `dim` dimensions.
     #[inline]
     pub fn value(self, r: f64, h: f64, dim: usize) -> f64 {
         let (f, _) = self.shape(r / h, dim);
-        self.norm(dim) * f / h.powi(dim as i32)
+        self.norm(dim) * f / Self::h_pow(h, dim)
     }
 
     /// W(r, h) and dW/dr together (the pair loop needs both).
     #[inline]
     pub fn value_and_derivative(self, r: f64, h: f64, dim: usize) -> (f64, f64) {
         let (f, dfdq) = self.shape(r / h, dim);
-        let c = self.norm(dim) / h.powi(dim as i32);
+        let c = self.norm(dim) / Self::h_pow(h, dim);
         (c * f, c * dfdq / h)
     }
 }

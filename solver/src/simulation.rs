@@ -404,7 +404,15 @@ impl<const D: usize> Simulation<D> {
         s.smoothing_length
             .par_iter_mut()
             .zip(s.mass.par_iter().zip(s.density.par_iter()))
-            .for_each(|(h, (m, rho))| *h = eta * (m / rho).powf(inv_d));
+            .for_each(|(h, (m, rho))| {
+                let v = m / rho;
+                *h = eta
+                    * match D {
+                        1 => v,
+                        2 => v.sqrt(),
+                        _ => v.powf(inv_d),
+                    };
+            });
     }
 
     /// Evaluates all derivatives at state `s` (density is replaced by its summed value

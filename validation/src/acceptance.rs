@@ -128,6 +128,8 @@ pub fn analyse(run_dir: &Path) -> Result<Vec<Check>, AcceptanceError> {
         Some("plate") => checks.extend(plate(&rec, &validation)?),
         Some("spinning") => checks.extend(spinning(&rec, &validation)?),
         Some("tensile_rod") => checks.extend(tensile_rod(&rec, &validation)?),
+        Some("flyer_plate") => checks.extend(flyer_plate(&rec, &validation)?),
+        Some("tensile_disk") => checks.extend(tensile_disk(&rec, &validation)?),
         Some(other) => {
             return Err(rec.missing(format!("a reference for validation kind `{other}`")));
         }
@@ -562,4 +564,402 @@ pub fn piston_reference(
         .ok_or_else(|| rec.missing("snapshots"))?
         .time;
     Ok((t, solution))
+}
+
+/// Extent along x (m) of body `body`'s shape: a line's [min, max] or a rectangle's x.
+fn body_x_extent(rec: &Record, body: usize) -> Result<(f64, f64), AcceptanceError> {
+    let shape = rec.spec(&format!("/bodies/{body}/shape"))?;
+    let x = |k: &str| {
+        shape
+            .get(k)
+            .and_then(|v| v.as_f64().or_else(|| v.get(0).and_then(Value::as_f64)))
+            .ok_or_else(|| rec.missing(format!("bodies.{body}.shape.{k} of a line or rectangle")))
+    };
+    Ok((x("min")?, x("max")?))
+}
+
+/// A VISAR trace `visar_<probe>.csv` of the run: (times, velocities).
+fn visar_trace(rec: &Record, probe: &str) -> Result<(Vec<f64>, Vec<f64>), AcceptanceError> {
+    let table = read_time_series_csv(rec.dir.join(format!("visar_{probe}.csv")))?;
+    Ok((
+        rec.column(&table, "time")?.to_vec(),
+        rec.column(&table, "velocity")?.to_vec(),
+    ))
+}
+
+/// The flyer-plate references of a run and what its VISAR trace shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlyerPlate {
+    /// Impact speed (m/s): flyer (body 0) minus target (body 1) velocity.
+    pub impact_velocity: f64,
+    /// Longitudinal speed c_l (m/s) of the target at ρ0, G0.
+    pub c_l: f64,
+    /// σ_HEL (Pa) of the target from its G0, Y0.
+    pub hel_stress: f64,
+    /// Precursor free-surface velocity 2 u_HEL (m/s).
+    pub precursor_reference: f64,
+    /// Precursor arrival d_t/c_l (s).
+    pub arrival_reference: f64,
+    /// Plateau reference v (m/s).
+    pub plateau_reference: f64,
+    /// First time the trace reaches u_HEL, half the precursor (s).
+    pub arrival: f64,
+    /// Mean trace over the precursor window (m/s).
+    pub precursor: f64,
+    /// Mean trace over the plateau window (m/s).
+    pub plateau: f64,
+    /// Peak shock stress ρ0 U_s u_p (Pa), U_s = C0 + S1 u_p, u_p = v/2.
+    pub peak_stress: f64,
+    /// The pull-back after the plateau, if the trace releases.
+    pub pull_back: Option<crate::flyer::PullBack>,
+    /// ½ ρ0 C0 Δu_fs (Pa).
+    pub spall_strength: f64,
+}
+
+/// The flyer-plate references and measurements of the run in `run_dir`.
+pub fn flyer_plate_analysis(run_dir: &Path) -> Result<FlyerPlate, AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    let validation = rec.spec("/validation")?.clone();
+    flyer_analysis(&rec, &validation)
+}
+
+fn flyer_analysis(rec: &Record, validation: &Value) -> Result<FlyerPlate, AcceptanceError> {
+    use crate::flyer::*;
+    let velocity = |b: usize| {
+        rec.spec(&format!("/bodies/{b}/velocity/0"))
+            .ok()
+            .and_then(Value::as_f64)
+            .unwrap_or(0.0)
+    };
+    let impact_velocity = velocity(0) - velocity(1);
+    let (f0, f1) = body_x_extent(rec, 0)?;
+    let (t0, t1) = body_x_extent(rec, 1)?;
+    let (flyer, target) = (f1 - f0, t1 - t0);
+    let m = rec.material_of_body(1)?;
+    let g = |p: &str| m.pointer(p).and_then(Value::as_f64);
+    let need =
+        |v: Option<f64>, what: &str| v.ok_or_else(|| rec.missing(format!("material {what}")));
+    let rho0 = need(g("/eos/rho0"), "rho0")?;
+    let c0 = need(g("/eos/c0"), "c0")?;
+    let s1 = need(g("/eos/s1"), "s1")?;
+    let shear = need(g("/strength/g0").or(g("/strength/shear_modulus")), "g0")?;
+    let yield_stress = need(g("/strength/y0").or(g("/strength/yield_stress")), "y0")?;
+    let bulk = rho0 * c0 * c0;
+    let c_l = crate::grady_kipp::longitudinal_speed(bulk, shear, rho0);
+    let hel = hel_stress(bulk, shear, yield_stress);
+    let u_hel = hel_particle_velocity(hel, rho0, c_l);
+    let precursor_reference = precursor_free_surface_velocity(u_hel);
+    let arrival_reference = precursor_arrival_time(target, c_l);
+    let plateau_reference = symmetric_free_surface_plateau(impact_velocity);
+    let u_p = symmetric_particle_velocity(impact_velocity);
+    let u_s = shock_speed(c0, s1, u_p);
+    let probe = validation
+        .get("probe")
+        .and_then(Value::as_str)
+        .ok_or_else(|| rec.missing("validation.probe"))?;
+    let (t, v) = visar_trace(rec, probe)?;
+    let arrival = first_crossing_or_nan(&t, &v, u_hel);
+    // Windows from the references: the precursor between its arrival and the plastic
+    // wave's (d_t/U_s); the plateau over the pulse, τ = d_f/U_s + d_f/c_l long.
+    let plastic = target / u_s;
+    let gap = plastic - arrival_reference;
+    let precursor = crate::visar::window_mean(
+        &t,
+        &v,
+        arrival_reference + 0.2 * gap,
+        arrival_reference + 0.35 * gap,
+    )
+    .unwrap_or(f64::NAN);
+    let tau = flyer / u_s + flyer / c_l;
+    let window = (plastic + 0.2 * tau, plastic + 0.6 * tau);
+    let plateau = crate::visar::window_mean(&t, &v, window.0, window.1).unwrap_or(f64::NAN);
+    let pull_back = pull_back(&t, &v, window);
+    let spall_strength = pull_back.map_or(f64::NAN, |p| spall_strength(rho0, c0, p.depth));
+    Ok(FlyerPlate {
+        impact_velocity,
+        c_l,
+        hel_stress: hel,
+        precursor_reference,
+        arrival_reference,
+        plateau_reference,
+        arrival,
+        precursor,
+        plateau,
+        peak_stress: rho0 * u_s * u_p,
+        pull_back,
+        spall_strength,
+    })
+}
+
+fn first_crossing_or_nan(t: &[f64], v: &[f64], level: f64) -> f64 {
+    crate::visar::first_crossing(t, v, level).unwrap_or(f64::NAN)
+}
+
+fn flyer_plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
+    let f = flyer_analysis(rec, validation)?;
+    let tol = |k: &str, d: f64| num(validation, k).unwrap_or(d);
+    let mut checks = vec![
+        Check::within_relative(
+            "flyer.precursor_arrival",
+            f.arrival,
+            f.arrival_reference,
+            tol("arrival_tolerance", 0.02),
+        )
+        .with_note(format!(
+            "time (s) the free surface reaches u_HEL against d_t/c_l, c_l = {:.1} m/s",
+            f.c_l
+        )),
+        Check::within_relative(
+            "flyer.precursor_velocity",
+            f.precursor,
+            f.precursor_reference,
+            tol("precursor_tolerance", 0.1),
+        )
+        .with_note(format!(
+            "free-surface velocity (m/s) behind the precursor against 2 u_HEL, σ_HEL = {:.4} GPa",
+            f.hel_stress * 1e-9
+        )),
+        Check::within_relative(
+            "flyer.plateau_velocity",
+            f.plateau,
+            f.plateau_reference,
+            tol("plateau_tolerance", 0.03),
+        )
+        .with_note("free-surface plateau (m/s) against the impact speed (symmetric impact)"),
+    ];
+    if let Some(recorded) = rec
+        .summary
+        .extra
+        .get("impact_velocity")
+        .and_then(Value::as_f64)
+    {
+        checks.push(
+            Check::within_relative("flyer.impact_velocity", recorded, f.impact_velocity, 1e-12)
+                .with_note("summary's impact_velocity against flyer minus target velocity (m/s)"),
+        );
+    }
+    let damage_on = rec
+        .spec("/physics/packages")?
+        .as_array()
+        .is_some_and(|p| p.iter().any(|x| x == "tensile_damage"));
+    if damage_on {
+        let (depth, rebound) = f
+            .pull_back
+            .map_or((f64::NAN, f64::NAN), |p| (p.depth, p.rebound));
+        checks.push(
+            Check::at_least("flyer.spall_rebound", rebound, 0.1 * depth).with_note(format!(
+                "rise (m/s) after the pull-back's minimum, the spall signal: at least 10 % of the pull-back {depth:.1} m/s"
+            )),
+        );
+        checks.push(
+            Check::at_most("flyer.spall_strength", f.spall_strength, f.peak_stress).with_note(
+                "½ ρ0 C0 Δu_fs (Pa, Novikov et al. 1966), bounded by the peak shock stress ρ0 U_s u_p",
+            ),
+        );
+    }
+    Ok(checks)
+}
+
+/// Octant statistics and fragments of a tensile-disk run's last snapshot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DiskFragments {
+    /// Fragments (by centre of mass) below and above the diagonal; one within half a
+    /// spacing of it counts half in each.
+    pub octant_counts: (f64, f64),
+    /// Mass-weighted mean radial velocity (m/s) of all material below and above.
+    pub octant_radial_velocity: (f64, f64),
+    /// Standard error (m/s) of their difference, from each node's scatter about the
+    /// mean of its radial bin.
+    pub radial_velocity_noise: f64,
+    /// Masses of all fragments (kg per unit depth), heaviest first.
+    pub masses: Vec<f64>,
+    /// Fragments holding ≥ 1 % of the quadrant's mass.
+    pub large_fragments: usize,
+    /// Mean mass of those (kg/m).
+    pub mean_mass: f64,
+    /// Areal strain rate 2 v0/R (1/s).
+    pub strain_rate: f64,
+    /// Grady-Kipp size L at that rate (m).
+    pub expected_size: f64,
+    /// ρ0 L² (kg/m): the expected fragment mass per unit depth.
+    pub expected_mass: f64,
+    /// Quadrant area / L²: the expected number of fragments.
+    pub expected_count: f64,
+}
+
+/// Fragments and octant statistics of the tensile-disk run in `run_dir`.
+pub fn disk_fragments(run_dir: &Path) -> Result<DiskFragments, AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    let validation = rec.spec("/validation")?.clone();
+    disk_stats(&rec, &validation)
+}
+
+fn disk_stats(rec: &Record, validation: &Value) -> Result<DiskFragments, AcceptanceError> {
+    let file = rec
+        .summary
+        .extra
+        .get("fragments")
+        .and_then(Value::as_str)
+        .ok_or_else(|| rec.missing("a fragments file in the summary"))?
+        .to_string();
+    let table = read_time_series_csv(rec.dir.join(file))?;
+    let masses = rec.column(&table, "mass")?.to_vec();
+    let (fx, fy) = (rec.column(&table, "x")?, rec.column(&table, "y")?);
+    let spacing = rec
+        .summary
+        .extra
+        .get("spacing")
+        .and_then(Value::as_f64)
+        .ok_or_else(|| rec.missing("spacing"))?;
+    let mut counts = (0.0, 0.0);
+    for i in 0..masses.len() {
+        // Within half a spacing of the diagonal counts as on it.
+        let d = fy[i] - fx[i];
+        if d.abs() < 0.5 * spacing * std::f64::consts::SQRT_2 {
+            counts.0 += 0.5;
+            counts.1 += 0.5;
+        } else if d < 0.0 {
+            counts.0 += 1.0;
+        } else {
+            counts.1 += 1.0;
+        }
+    }
+    let (_, snap) = rec.snapshot(0)?;
+    let x = rec.column(&snap, "x")?;
+    let y = rec.column(&snap, "y")?;
+    let vx = rec.column(&snap, "vx")?;
+    let vy = rec.column(&snap, "vy")?;
+    let mass = rec.column(&snap, "mass")?;
+    let radius = num(validation, "radius").ok_or_else(|| rec.missing("validation.radius"))?;
+    let n = x.len();
+    let r: Vec<f64> = (0..n).map(|i| x[i].hypot(y[i])).collect();
+    let vr: Vec<f64> = (0..n)
+        .map(|i| {
+            if r[i] > 0.0 {
+                (vx[i] * x[i] + vy[i] * y[i]) / r[i]
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    // Radial bins of the spacing: the bin mean carries the r-dependence of v_r.
+    let bin = |i: usize| (r[i] / spacing) as usize;
+    let nb = (0..n).map(bin).max().unwrap_or(0) + 1;
+    let (mut bs, mut bm) = (vec![0.0; nb], vec![0.0; nb]);
+    for i in 0..n {
+        bs[bin(i)] += mass[i] * vr[i];
+        bm[bin(i)] += mass[i];
+    }
+    let mut side = [(0.0, 0.0, 0.0, 0usize); 2]; // Σm, Σm v, Σ residual², count
+    for i in 0..n {
+        let k = match y[i].partial_cmp(&x[i]) {
+            Some(std::cmp::Ordering::Less) => 0,
+            Some(std::cmp::Ordering::Greater) => 1,
+            _ => continue,
+        };
+        let res = vr[i] - bs[bin(i)] / bm[bin(i)];
+        side[k].0 += mass[i];
+        side[k].1 += mass[i] * vr[i];
+        side[k].2 += res * res;
+        side[k].3 += 1;
+    }
+    let mean = |s: (f64, f64, f64, usize)| s.1 / s.0;
+    let var = |s: (f64, f64, f64, usize)| s.2 / (s.3.max(2) - 1) as f64 / s.3.max(1) as f64;
+    let noise = (var(side[0]) + var(side[1])).sqrt();
+    let total: f64 = masses.iter().sum();
+    let large: Vec<f64> = masses
+        .iter()
+        .cloned()
+        .filter(|&m| m >= 0.01 * total)
+        .collect();
+    let m = rec.material_of_body(0)?;
+    let g = |p: &str| {
+        m.pointer(p)
+            .and_then(Value::as_f64)
+            .ok_or_else(|| rec.missing(format!("material {p}")))
+    };
+    let (rho0, c0, g0) = (g("/eos/rho0")?, g("/eos/c0")?, g("/strength/g0")?);
+    let c_l = crate::grady_kipp::longitudinal_speed(rho0 * c0 * c0, g0, rho0);
+    let (k, wm) = (
+        rec.spec_f64("/damage/weibull_k")?,
+        rec.spec_f64("/damage/weibull_m")?,
+    );
+    let v0 = rec.spec_f64("/loading/v0")?;
+    // A uniformly expanding disk, v_r = v0 r/R: dA/A dt = 2 v0/R.
+    let strain_rate = 2.0 * v0 / radius;
+    let size = crate::grady_kipp::grady_kipp_fragment_size(c_l, k, wm, strain_rate);
+    Ok(DiskFragments {
+        octant_counts: counts,
+        octant_radial_velocity: (mean(side[0]), mean(side[1])),
+        radial_velocity_noise: noise,
+        large_fragments: large.len(),
+        mean_mass: large.iter().sum::<f64>() / large.len().max(1) as f64,
+        masses,
+        strain_rate,
+        expected_size: size,
+        expected_mass: rho0 * size * size,
+        expected_count: 0.25 * std::f64::consts::PI * radius * radius / (size * size),
+    })
+}
+
+fn tensile_disk(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
+    let d = disk_stats(rec, validation)?;
+    // No particle past either mirror, in any snapshot.
+    let mut lowest = f64::INFINITY;
+    for s in &rec.summary.snapshots {
+        let snap = read_snapshot(rec.dir.join(&s.file))?;
+        for c in ["x", "y"] {
+            lowest = rec.column(&snap, c)?.iter().cloned().fold(lowest, f64::min);
+        }
+    }
+    let (n0, n1) = d.octant_counts;
+    let (v0, v1) = d.octant_radial_velocity;
+    let mut checks = vec![
+        Check::at_least("disk.min_coordinate", lowest, 0.0)
+            .with_note("smallest x or y (m) of any particle in any snapshot: mirrors at x = 0, y = 0"),
+        Check::within_absolute("disk.octant_fragment_difference", n0 - n1, 0.0, 3.0 * (n0 + n1).sqrt())
+            .with_note(format!(
+                "fragments below minus above the diagonal ({n0} - {n1}), within 3σ Poisson"
+            )),
+        Check::within_absolute(
+            "disk.octant_radial_velocity_difference",
+            v0 - v1,
+            0.0,
+            3.0 * d.radial_velocity_noise,
+        )
+        .with_note(format!(
+            "mean radial velocity (m/s) below minus above the diagonal ({v0:.3} - {v1:.3}), within 3 standard errors"
+        )),
+        Check::within_relative("disk.mean_fragment_mass", d.mean_mass, d.expected_mass, 0.5).with_note(format!(
+            "mean mass (kg/m) of the {} fragments ≥ 1 % of the quadrant against ρ0 L², Grady-Kipp L = {:.2} cm at 2 v0/R = {:.0}/s ({:.1} fragments expected)",
+            d.large_fragments,
+            d.expected_size * 100.0,
+            d.strain_rate,
+            d.expected_count
+        )),
+    ];
+    for probe in validation
+        .get("rim_probes")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+    {
+        let (_, v) = visar_trace(rec, probe)?;
+        let lowest = v.iter().cloned().fold(f64::INFINITY, f64::min);
+        let first = v.first().cloned().unwrap_or(f64::NAN);
+        let turned = if first > 0.0 { lowest } else { f64::NAN };
+        checks.push(
+            Check::at_most(format!("disk.{probe}_min_radial_velocity"), turned, 0.0).with_note(
+                "lowest radial velocity (m/s) of the rim probe: it starts outward and turns around",
+            ),
+        );
+    }
+    Ok(checks)
 }

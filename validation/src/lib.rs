@@ -10,6 +10,7 @@
 
 pub mod acceptance;
 pub mod check;
+pub mod flyer;
 pub mod grady_kipp;
 pub mod metrics;
 pub mod piston;
@@ -17,6 +18,7 @@ pub mod plate;
 pub mod record;
 pub mod riemann;
 mod roots;
+pub mod visar;
 pub mod weibull;
 
 pub use check::Check;

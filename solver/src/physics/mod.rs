@@ -283,8 +283,15 @@ pub fn pair_loop<const D: usize>(
                 }
                 if let (Some(a), Some(w_ref)) = (&physics.artificial_stress, w_ref) {
                     // W(Δp) at this pair's h: w_ref was computed at h = 1.
-                    let f = w / (w_ref / h.powi(D as i32));
-                    pair_tensor += (ri + view.artificial_stress[j]) * f.powf(a.exponent);
+                    let f = w * h.powi(D as i32) / w_ref;
+                    // n = 4 in every published use: two squarings instead of a powf.
+                    let fn_ = if a.exponent == 4.0 {
+                        let f2 = f * f;
+                        f2 * f2
+                    } else {
+                        f.powf(a.exponent)
+                    };
+                    pair_tensor += (ri + view.artificial_stress[j]) * fn_;
                 }
                 let force = pair_tensor * grad;
                 d.acceleration += force * mj;
