@@ -25,6 +25,17 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run a case's convergence ladder (its [ladder] rungs, at both sweep values) and
+    /// write out/<case>/ladder.csv, e.g. `shatter ladder tensile-rod --tier full`.
+    Ladder {
+        case: String,
+        /// quick or full.
+        #[arg(long, default_value = "quick")]
+        tier: String,
+        /// Output directory (default out/ladder).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Run one case (a name from `shatter list` or a path to a case file).
     Run {
         case: String,
@@ -49,6 +60,20 @@ enum Command {
         /// Continue from the checkpoint in the output directory, if there is one.
         #[arg(long)]
         resume: bool,
+    },
+    /// Time the solver's step on a case: particle-steps/s per core, threads, neighbours
+    /// and peak memory per particle, e.g. `shatter bench tensile_rod --set
+    /// resolution.nx=400 --set resolution.ny=100`.
+    Bench {
+        case: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Apply the case's tier overrides first (quick or full).
+        #[arg(long)]
+        tier: Option<String>,
+        /// Timed steps (after 5 untimed ones).
+        #[arg(long, default_value_t = 50)]
+        steps: u64,
     },
     /// List the case catalogue.
     List,
@@ -100,6 +125,60 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             }
         },
+        Some(Command::Ladder { case, tier, out }) => {
+            // `tensile-rod` and `tensile_rod` both name cases/tensile_rod.toml.
+            let path = if std::path::Path::new(&case).exists() {
+                PathBuf::from(&case)
+            } else {
+                resolve_case_path(&case.replace('-', "_"))
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from("out/ladder"));
+            match shatter::ladder::run_ladder(&path, &tier, &out, true) {
+                Ok(rows) => {
+                    print!("{}", shatter::ladder::format_rows(&rows));
+                    let name = rows.first().map(|r| r.case.clone()).unwrap_or_default();
+                    println!(
+                        "ladder table: {}",
+                        out.join(name).join("ladder.csv").display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+        Some(Command::Bench {
+            case,
+            set,
+            tier,
+            steps,
+        }) => {
+            let path = resolve_case_path(&case);
+            let loaded = match load_case(&path, tier.as_deref(), &set) {
+                Ok(c) => c,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let result = match loaded.spec.case.dimension {
+                1 => bench_case::<1>(&loaded, steps),
+                2 => bench_case::<2>(&loaded, steps),
+                d => Err(format!("no solver for dimension {d}")),
+            };
+            match result {
+                Ok(line) => {
+                    println!("{line}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Some(Command::List) => {
             for path in catalogue() {
                 match load_case(&path, None, &[]) {
@@ -231,4 +310,41 @@ fn quick_suite() -> ExitCode {
     } else {
         ExitCode::FAILURE
     }
+}
+
+/// Peak resident memory of this process (VmHWM), in bytes, where /proc has it.
+fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+/// `shatter bench`: build the case, take 5 untimed steps, time `steps` more.
+fn bench_case<const D: usize>(
+    case: &shatter_cases::LoadedCase,
+    steps: u64,
+) -> Result<String, String> {
+    let scene = shatter_cases::build_scene::<D>(case);
+    let mut sim = shatter_solver::Simulation::new(scene).map_err(|e| e.to_string())?;
+    for _ in 0..5 {
+        sim.step(f64::INFINITY).map_err(|e| e.to_string())?;
+    }
+    let n = sim.state.len();
+    let start = std::time::Instant::now();
+    for _ in 0..steps {
+        sim.step(f64::INFINITY).map_err(|e| e.to_string())?;
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    let threads = rayon::current_num_threads();
+    let rate = (n as f64 * steps as f64) / seconds;
+    let memory = peak_memory_bytes()
+        .map(|b| format!("{:.0} B", b as f64 / n as f64))
+        .unwrap_or_else(|| "n/a".into());
+    Ok(format!(
+        "{}: {n} particles, {:.1} neighbours, {steps} steps in {seconds:.3} s: {rate:.3e} particle-steps/s, {:.3e} per core on {threads} threads; peak memory {memory} per particle",
+        case.spec.case.name,
+        sim.mean_neighbours(),
+        rate / threads as f64,
+    ))
 }
