@@ -2,7 +2,7 @@
 //! step, as in Phantom: Price et al. 2018, PASA 35:e031) and the stability monitor.
 
 use crate::boundary::{self, Ghost};
-use crate::neighbours::{NeighbourList, find_neighbours};
+use crate::neighbours::{NeighbourList, find_neighbours_into};
 use crate::physics::{
     self, Derivative, PairView, Physics, Response, TimeStepVote, hydro, stress, viscosity,
 };
@@ -121,6 +121,8 @@ pub struct Simulation<const D: usize> {
     boundary_power: f64,
     initial_energy: f64,
     max_kinetic: f64,
+    /// Largest smoothing length allowed: twice the largest initial one.
+    h_cap: f64,
     /// Warnings of the stability monitor in `Warn` mode: the first message of each
     /// kind and how often that kind occurred.
     pub warnings: Vec<MonitorWarning>,
@@ -168,6 +170,7 @@ impl<const D: usize> Simulation<D> {
             scene.cfl,
         );
         let state = scene.particles.clone();
+        let scene_h_max = state.smoothing_length.iter().cloned().fold(0.0, f64::max);
         let mut sim = Simulation {
             predicted: state.clone(),
             state,
@@ -194,6 +197,7 @@ impl<const D: usize> Simulation<D> {
             boundary_power: 0.0,
             initial_energy: 0.0,
             max_kinetic: 0.0,
+            h_cap: 2.0 * scene_h_max,
             warnings: Vec::new(),
         };
         let mut current = std::mem::take(&mut sim.state);
@@ -401,17 +405,22 @@ impl<const D: usize> Simulation<D> {
         }
         let eta = physics.h_over_spacing;
         let inv_d = 1.0 / D as f64;
+        let h_cap = self.h_cap;
         s.smoothing_length
             .par_iter_mut()
             .zip(s.mass.par_iter().zip(s.density.par_iter()))
             .for_each(|(h, (m, rho))| {
                 let v = m / rho;
-                *h = eta
+                let from_density = eta
                     * match D {
                         1 => v,
                         2 => v.sqrt(),
                         _ => v.powf(inv_d),
                     };
+                // A node on a crack face loses its neighbours and its density falls
+                // without bound: uncapped, its h would reach across the body and the
+                // cell size (set by the largest h) would make the search O(N²).
+                *h = from_density.min(h_cap);
             });
     }
 
@@ -436,8 +445,13 @@ impl<const D: usize> Simulation<D> {
         self.view.velocity[..n].copy_from_slice(&s.velocity);
         self.view.density[..n].copy_from_slice(&s.density);
         boundary::mirror_into_view(&self.scene.mirrors, &ghosts, n, &mut self.view);
-        self.neighbours =
-            find_neighbours(&self.view.position, &self.view.smoothing_length, n, extent);
+        find_neighbours_into(
+            &mut self.neighbours,
+            &self.view.position,
+            &self.view.smoothing_length,
+            n,
+            extent,
+        );
         if self.physics.density == DensityUpdate::Summation {
             let summed =
                 physics::summation_density(self.physics.kernel, &self.view, &self.neighbours, n);
