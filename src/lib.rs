@@ -5,6 +5,7 @@
 pub mod analysis;
 pub mod io;
 pub mod ladder;
+pub mod nightly;
 pub mod report;
 pub mod runner;
 pub mod suite;

@@ -25,6 +25,23 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The nightly job: every case at its full tier (ladders rung by rung), then the
+    /// report and the history table. Interrupted, it resumes on the next call:
+    /// finished runs are not redone, a running one restarts from its checkpoint.
+    Nightly {
+        /// Output directory.
+        #[arg(long, default_value = "out/nightly")]
+        out: PathBuf,
+        /// Only these cases (default: the whole catalogue).
+        #[arg(long = "case")]
+        cases: Vec<String>,
+        /// Tier of every run (full by default; quick for a rehearsal).
+        #[arg(long, default_value = "full")]
+        tier: String,
+        /// Checkpoint interval of each run (minutes).
+        #[arg(long, default_value_t = 2.0)]
+        checkpoint_minutes: f64,
+    },
     /// Run a case's convergence ladder (its [ladder] rungs, at both sweep values) and
     /// write out/<case>/ladder.csv, e.g. `shatter ladder tensile-rod --tier full`.
     Ladder {
@@ -179,6 +196,45 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some(Command::Nightly {
+            out,
+            cases,
+            tier,
+            checkpoint_minutes,
+        }) => {
+            let options = shatter::nightly::NightlyOptions {
+                cases,
+                tier,
+                progress: true,
+                checkpoint_minutes,
+            };
+            match shatter::nightly::run_nightly(&out, &options) {
+                Ok(n) => {
+                    println!(
+                        "nightly: {} runs ({} run now, {} done earlier): {} checks passed, {} failed",
+                        n.run_dirs.len(),
+                        n.ran,
+                        n.skipped,
+                        n.passed_checks,
+                        n.failed_checks
+                    );
+                    println!("history: {}", out.join("history.csv").display());
+                    match write_report(&n.run_dirs, &out.join("report")) {
+                        Ok(r) => println!("report: {}", r.index.display()),
+                        Err(e) => eprintln!("error: report not written: {e}"),
+                    }
+                    if n.failed_checks == 0 {
+                        ExitCode::SUCCESS
+                    } else {
+                        ExitCode::FAILURE
+                    }
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Some(Command::List) => {
             for path in catalogue() {
                 match load_case(&path, None, &[]) {
@@ -320,6 +376,17 @@ fn peak_memory_bytes() -> Option<u64> {
     Some(kib * 1024)
 }
 
+/// CPU time (user + system) of this process so far, in seconds, where /proc has it:
+/// on a shared machine particle-steps per CPU-second is steadier than wall time.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are 14 and 15.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 /// `shatter bench`: build the case, take 5 untimed steps, time `steps` more.
 fn bench_case<const D: usize>(
     case: &shatter_cases::LoadedCase,
@@ -332,17 +399,25 @@ fn bench_case<const D: usize>(
     }
     let n = sim.state.len();
     let start = std::time::Instant::now();
+    let cpu_start = cpu_seconds();
     for _ in 0..steps {
         sim.step(f64::INFINITY).map_err(|e| e.to_string())?;
     }
     let seconds = start.elapsed().as_secs_f64();
+    let cpu = match (cpu_start, cpu_seconds()) {
+        (Some(a), Some(b)) if b > a => format!(
+            "; {:.3e} particle-steps per CPU-second",
+            n as f64 * steps as f64 / (b - a)
+        ),
+        _ => String::new(),
+    };
     let threads = rayon::current_num_threads();
     let rate = (n as f64 * steps as f64) / seconds;
     let memory = peak_memory_bytes()
         .map(|b| format!("{:.0} B", b as f64 / n as f64))
         .unwrap_or_else(|| "n/a".into());
     Ok(format!(
-        "{}: {n} particles, {:.1} neighbours, {steps} steps in {seconds:.3} s: {rate:.3e} particle-steps/s, {:.3e} per core on {threads} threads; peak memory {memory} per particle",
+        "{}: {n} particles, {:.1} neighbours, {steps} steps in {seconds:.3} s: {rate:.3e} particle-steps/s, {:.3e} per core on {threads} threads; peak memory {memory} per particle{cpu}",
         case.spec.case.name,
         sim.mean_neighbours(),
         rate / threads as f64,

@@ -8,5 +8,6 @@ mod damage;
 mod disk;
 mod faults;
 mod flyer;
+mod nightly;
 mod report;
 mod verification;
