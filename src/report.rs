@@ -13,8 +13,8 @@ use crate::runner::git_commit;
 use serde_json::Value;
 use shatter_reports::{
     ChartSpec, CheckRow, Colormap, FieldMap, LegendPosition, LengthUnit, Report, ReportError,
-    Scale, Series, SeriesStyle, fmt_sig, histogram_with_expectation, line_chart,
-    loglog_cumulative_mass, render_field_map,
+    Scale, Series, SeriesStyle, convergence_plot, fmt_sig, histogram_with_expectation, line_chart,
+    loglog_cumulative_mass, render_field_map, work_precision,
 };
 use shatter_validation::acceptance::{
     analyse, piston_reference, rod_fragments, sod_reference_profile,
@@ -179,6 +179,8 @@ pub fn write_report(run_dirs: &[PathBuf], out: &Path) -> Result<ReportOutcome, R
         images: Vec::new(),
         skipped: Vec::new(),
     };
+    stability_table(&mut page, &runs);
+    convergence_sections(&mut page, &mut ctx, &runs);
     for run in &runs {
         run_section(&mut page, &mut ctx, run);
     }
@@ -1385,4 +1387,161 @@ fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
         ),
         |p| histogram_with_expectation(p, &spec, &edges, &obs, &exp),
     );
+}
+
+// ------------------------------------------------------- stability, ladders
+
+/// One row per run: how the stability monitor saw it.
+fn stability_table(page: &mut Report, runs: &[Run]) {
+    let rows: Vec<Vec<String>> = runs
+        .iter()
+        .filter_map(|r| {
+            let s = r.summary.as_ref()?;
+            let m = s.extra.get("monitor")?;
+            let spacing = extra_f64(s, "spacing").unwrap_or(f64::NAN);
+            let min_pair = shatter_validation::read_time_series_csv(r.dir.join("history.csv"))
+                .ok()
+                .and_then(|h| {
+                    h.column("min_pair_distance")
+                        .map(|c| c.iter().cloned().fold(f64::INFINITY, f64::min))
+                })
+                .unwrap_or(f64::NAN);
+            let warnings = m["warnings"].as_array().map_or(0, |w| w.len());
+            Some(vec![
+                r.label.clone(),
+                m["outcome"].as_str().unwrap_or("?").to_string(),
+                fmt_sig(m["min_dt_over_initial"].as_f64().unwrap_or(f64::NAN), 3),
+                fmt_sig(m["max_energy_error"].as_f64().unwrap_or(f64::NAN), 3),
+                fmt_sig(min_pair / spacing, 3),
+                warnings.to_string(),
+            ])
+        })
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    page.section("Stability");
+    page.text(
+        "The stability monitor of every run: its outcome, the smallest time step the physics \
+         asked for over the first one, the largest |E(t) − E(0) − W| over the energy scale in \
+         the history, and the smallest pair distance over the initial spacing (below 0.5 flags \
+         tensile clumping).",
+    );
+    page.table(
+        "Stability of each run",
+        &[
+            "run",
+            "outcome",
+            "min dt / dt₀",
+            "max |energy error|",
+            "min pair distance / Δx",
+            "warnings",
+        ],
+        &rows,
+    );
+}
+
+/// The error measure of a check for convergence plots: the relative deviation from
+/// its reference, or the value itself for an error bounded from above.
+fn check_error(c: &Check) -> Option<f64> {
+    if c.tolerance > 0.0 && c.reference != 0.0 {
+        Some(((c.value - c.reference) / c.reference).abs())
+    } else if c.name.ends_with("error") {
+        Some(c.value.abs())
+    } else {
+        None
+    }
+}
+
+/// For each case run at two or more resolutions: every error-like check against the
+/// spacing (log-log, with the observed order) and against the wall time.
+fn convergence_sections(page: &mut Report, ctx: &mut Ctx, runs: &[Run]) {
+    let mut cases: Vec<String> = Vec::new();
+    for r in runs {
+        if let Some(s) = &r.summary {
+            if !cases.contains(&s.case) {
+                cases.push(s.case.clone());
+            }
+        }
+    }
+    let mut opened = false;
+    for case in cases {
+        let group: Vec<&Run> = runs
+            .iter()
+            .filter(|r| r.summary.as_ref().is_some_and(|s| s.case == case))
+            .collect();
+        let mut spacings: Vec<f64> = group
+            .iter()
+            .filter_map(|r| extra_f64(r.summary.as_ref()?, "spacing"))
+            .collect();
+        spacings.sort_by(f64::total_cmp);
+        spacings.dedup();
+        if spacings.len() < 2 {
+            continue;
+        }
+        if !opened {
+            page.section("Convergence and cost");
+            page.text(
+                "Cases run at several resolutions: each error-like check (its relative deviation \
+                 from the reference, or the error itself) against the particle spacing, with the \
+                 least-squares observed order, and against the run's wall time.",
+            );
+            opened = true;
+        }
+        let names: Vec<String> = group[0]
+            .checks
+            .iter()
+            .filter(|c| check_error(c).is_some())
+            .map(|c| c.name.clone())
+            .collect();
+        for name in names {
+            let mut pts: Vec<(f64, f64, f64, String)> = group
+                .iter()
+                .filter_map(|r| {
+                    let s = r.summary.as_ref()?;
+                    let e = check_error(r.checks.iter().find(|c| c.name == name)?)?;
+                    Some((extra_f64(s, "spacing")?, e, s.wall_seconds, r.label.clone()))
+                })
+                .filter(|p| p.1 > 0.0 && p.1.is_finite())
+                .collect();
+            if pts.len() < 2 {
+                continue;
+            }
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let hs: Vec<f64> = pts.iter().map(|p| p.0).collect();
+            let es: Vec<f64> = pts.iter().map(|p| p.1).collect();
+            let order = shatter_validation::observed_order(&hs, &es);
+            let file = format!("{}_{}_convergence.png", sanitize(&case), sanitize(&name));
+            let spec = ChartSpec::new(
+                format!("{case}: {name}"),
+                "particle spacing Δx (m)",
+                "error",
+            );
+            ctx.figure(
+                page,
+                shatter_reports::DEFAULT_SIZE,
+                file,
+                format!(
+                    "{case}: {name} against resolution; observed order {}",
+                    fmt_sig(order, 3)
+                ),
+                |p| convergence_plot(p, &spec, &hs, &es, order.is_finite().then_some(order)),
+            );
+            let points: Vec<(String, f64, f64)> =
+                pts.iter().map(|p| (p.3.clone(), p.2, p.1)).collect();
+            let file = format!("{}_{}_work_precision.png", sanitize(&case), sanitize(&name));
+            let spec = ChartSpec::new(
+                format!("{case}: {name}, cost against error"),
+                "wall time (s)",
+                "error",
+            );
+            ctx.figure(
+                page,
+                shatter_reports::DEFAULT_SIZE,
+                file,
+                format!("{case}: {name} against wall time (work-precision), one marker per run"),
+                |p| work_precision(p, &spec, &points),
+            );
+        }
+    }
 }
