@@ -219,7 +219,12 @@ fn main() -> ExitCode {
                         n.failed_checks
                     );
                     println!("history: {}", out.join("history.csv").display());
-                    match write_report(&n.run_dirs, &out.join("report")) {
+                    let history = out.join("history.csv");
+                    match shatter::report::write_report_with_history(
+                        &n.run_dirs,
+                        &out.join("report"),
+                        Some(&history),
+                    ) {
                         Ok(r) => println!("report: {}", r.index.display()),
                         Err(e) => eprintln!("error: report not written: {e}"),
                     }

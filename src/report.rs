@@ -83,6 +83,16 @@ fn load_run(dir: &Path) -> (Option<RunSummary>, Vec<Check>, Option<String>) {
 
 /// Writes `out/index.html` and its PNGs for the runs recorded in `run_dirs`.
 pub fn write_report(run_dirs: &[PathBuf], out: &Path) -> Result<ReportOutcome, ReportBuildError> {
+    write_report_with_history(run_dirs, out, None)
+}
+
+/// As [`write_report`], with a section plotting every metric of a nightly history
+/// table (`history.csv`: night, commit, run, metric, value) over the nights.
+pub fn write_report_with_history(
+    run_dirs: &[PathBuf],
+    out: &Path,
+    history: Option<&Path>,
+) -> Result<ReportOutcome, ReportBuildError> {
     if run_dirs.is_empty() {
         return Err(ReportBuildError::NoRuns);
     }
@@ -180,6 +190,9 @@ pub fn write_report(run_dirs: &[PathBuf], out: &Path) -> Result<ReportOutcome, R
         skipped: Vec::new(),
     };
     stability_table(&mut page, &runs);
+    if let Some(h) = history {
+        history_section(&mut page, &mut ctx, h);
+    }
     convergence_sections(&mut page, &mut ctx, &runs);
     for run in &runs {
         run_section(&mut page, &mut ctx, run);
@@ -1543,5 +1556,88 @@ fn convergence_sections(page: &mut Report, ctx: &mut Ctx, runs: &[Run]) {
                 |p| work_precision(p, &spec, &points),
             );
         }
+    }
+}
+
+/// Days since 1970 of a `YYYY-MM-DD` night (civil-from-days inverse, Hinnant).
+fn day_number(night: &str) -> Option<f64> {
+    let mut it = night.split('-').map(|p| p.parse::<i64>().ok());
+    let (y, m, d) = (it.next()??, it.next()??, it.next()??);
+    let y = if m <= 2 { y - 1 } else { y };
+    let era = y.div_euclid(400);
+    let yoe = y - era * 400;
+    let doy = (153 * (m + if m > 2 { -3 } else { 9 }) + 2) / 5 + d - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    Some((era * 146_097 + doe - 719_468) as f64)
+}
+
+/// Every metric of the nightly history over the nights, one line per run.
+fn history_section(page: &mut Report, ctx: &mut Ctx, path: &Path) {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return;
+    };
+    let rows: Vec<(f64, String, String, f64)> = text
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f.len() == 5).then(|| {
+                Some((
+                    day_number(f[0])?,
+                    f[2].to_string(),
+                    f[3].to_string(),
+                    f[4].parse().ok()?,
+                ))
+            })?
+        })
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    let first = rows.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
+    page.section("History over nights");
+    page.text("Each metric of every nightly run against the night (days since the first), one line per run.");
+    let mut metrics: Vec<String> = rows.iter().map(|r| r.2.clone()).collect();
+    metrics.sort();
+    metrics.dedup();
+    for metric in metrics {
+        let mut runs: Vec<String> = rows
+            .iter()
+            .filter(|r| r.2 == metric)
+            .map(|r| r.1.clone())
+            .collect();
+        runs.sort();
+        runs.dedup();
+        let data: Vec<(String, Vec<f64>, Vec<f64>)> = runs
+            .iter()
+            .map(|run| {
+                let pts: Vec<&(f64, String, String, f64)> = rows
+                    .iter()
+                    .filter(|r| &r.1 == run && r.2 == metric)
+                    .collect();
+                (
+                    run.clone(),
+                    pts.iter().map(|r| r.0 - first).collect(),
+                    pts.iter().map(|r| r.3).collect(),
+                )
+            })
+            .collect();
+        let series: Vec<Series> = data
+            .iter()
+            .map(|(run, xs, ys)| Series::new(run.clone(), xs, ys, SeriesStyle::LineMarkers))
+            .collect();
+        let spec = ChartSpec::new(
+            metric.clone(),
+            "night (days since the first)",
+            metric.clone(),
+        );
+        let file = format!("history_{}.png", sanitize(&metric));
+        ctx.figure(
+            page,
+            shatter_reports::DEFAULT_SIZE,
+            file,
+            format!("{metric} over the nights"),
+            |p| line_chart(p, &spec, &series),
+        );
     }
 }
