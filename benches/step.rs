@@ -1,23 +1,68 @@
-//! One full 2-D elastic step (neighbour search, EOS and strength, the fused pair
-//! loop with artificial viscosity and stress, integration) of the oscillating plate
-//! at about 10k and 40k particles. Criterion's throughput is particle-steps per
-//! second; divide by the thread count for the per-core figure.
+//! One full 2-D solid step with strength and damage (neighbour search, EOS and
+//! strength, the fused pair loop with viscosity and artificial stress, the
+//! integrator, plasticity and damage growth) of the tensile steel rod
+//! (cases/tensile_rod.toml, cubic spline) at 10k, 40k, 160k and 640k particles, and
+//! the elastic oscillating plate (gradient correction) at 10k and 40k.
+//! Criterion's throughput is particle-steps per second; divide by the thread count
+//! for the per-core figure. `RAYON_NUM_THREADS=1 cargo bench --bench step` gives the
+//! one-thread figure; `BENCH_SIZES=10k,40k` limits the rod sizes.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use shatter_cases::load_case;
 use shatter_solver::Simulation;
+use std::time::Duration;
 
-fn plate(nx: usize) -> Simulation<2> {
-    let path = shatter_cases::default_case_dir().join("oscillating_plate.toml");
-    let case = load_case(&path, None, &[format!("resolution.nx={nx}")]).expect("plate case loads");
-    Simulation::new(shatter_cases::build_scene::<2>(&case)).expect("plate scene is valid")
+fn build(case: &str, sets: &[String]) -> Simulation<2> {
+    let path = shatter_cases::default_case_dir().join(case);
+    let case = load_case(&path, None, sets).expect("case loads");
+    let mut sim = Simulation::new(shatter_cases::build_scene::<2>(&case)).expect("scene is valid");
+    // A few steps so the loading has reached the pair loop's every branch.
+    for _ in 0..3 {
+        sim.step(f64::INFINITY).expect("stable step");
+    }
+    sim
+}
+
+fn solid_step(c: &mut Criterion) {
+    let sizes = std::env::var("BENCH_SIZES").unwrap_or_else(|_| "10k,40k,160k,640k".into());
+    let mut group = c.benchmark_group("rod_step");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(2));
+    group.measurement_time(Duration::from_secs(8));
+    for (label, nx, ny) in [
+        ("10k", 200, 50),
+        ("40k", 400, 100),
+        ("160k", 800, 200),
+        ("640k", 1600, 400),
+    ] {
+        if !sizes.split(',').any(|s| s == label) {
+            continue;
+        }
+        let mut sim = build(
+            "tensile_rod.toml",
+            &[format!("resolution.nx={nx}"), format!("resolution.ny={ny}")],
+        );
+        let n = sim.state.len();
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_function(
+            format!(
+                "{n}_particles_{:.0}_neighbours_{}_threads",
+                sim.mean_neighbours(),
+                rayon::current_num_threads()
+            ),
+            |b| b.iter(|| sim.step(f64::INFINITY).expect("stable step")),
+        );
+    }
+    group.finish();
 }
 
 fn elastic_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("elastic_plate_step");
-    group.sample_size(20);
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(2));
+    group.measurement_time(Duration::from_secs(5));
     for nx in [330, 660] {
-        let mut sim = plate(nx);
+        let mut sim = build("oscillating_plate.toml", &[format!("resolution.nx={nx}")]);
         let n = sim.state.len();
         group.throughput(Throughput::Elements(n as u64));
         group.bench_function(
@@ -28,5 +73,5 @@ fn elastic_step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, elastic_step);
+criterion_group!(benches, solid_step, elastic_step);
 criterion_main!(benches);

@@ -55,8 +55,61 @@ pub fn lattice(shape: &ShapeSpec, dx: f64, dy: f64) -> Vec<[f64; 2]> {
                 }
             }
         }
+        ShapeSpec::Annulus {
+            centre,
+            inner,
+            outer,
+        } => {
+            let n = (outer / dx).ceil() as i64 + 1;
+            for j in -n..n {
+                for i in -n..n {
+                    let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dy);
+                    let r2 = x * x + y * y;
+                    if inner * inner <= r2 && r2 < outer * outer {
+                        pts.push([centre[0] + x, centre[1] + y]);
+                    }
+                }
+            }
+        }
     }
     pts
+}
+
+/// Whether any lattice point of `shape` lies in the box [lo, hi] (y ignored in 1-D):
+/// exact for lattices up to a million points, and for larger ones (which only a
+/// mistyped resolution gives, and which would take minutes to list) whether the
+/// box meets the shape's bounding box `(bmin, bmax)`.
+pub fn lattice_touches(
+    shape: &ShapeSpec,
+    dx: f64,
+    dy: f64,
+    lo: &[f64],
+    hi: &[f64],
+    (bmin, bmax): ([f64; 2], [f64; 2]),
+) -> bool {
+    let inside = |p: &[f64; 2]| (0..lo.len().min(2)).all(|d| p[d] >= lo[d] && p[d] <= hi[d]);
+    let two_d = !matches!(shape, ShapeSpec::Line { .. });
+    let count = ((bmax[0] - bmin[0]) / dx) * if two_d { (bmax[1] - bmin[1]) / dy } else { 1.0 };
+    if count.is_finite() && count <= 1e6 {
+        lattice(shape, dx, dy).iter().any(inside)
+    } else {
+        (0..lo.len().min(2)).all(|d| lo[d] <= bmax[d] && hi[d] >= bmin[d])
+    }
+}
+
+/// Moves each point by a uniform random offset in [-ax, ax] × [-ay, ay] (x only in
+/// 1-D). Point k's offset comes from its own ChaCha8 stream (`seed`, stream k), so
+/// the lattice depends on neither the thread count nor the other bodies.
+pub fn jitter_points(points: &mut [[f64; 2]], ax: f64, ay: f64, dim: usize, seed: u64) {
+    use rand::{RngExt, SeedableRng};
+    for (k, p) in points.iter_mut().enumerate() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(k as u64);
+        p[0] += ax * (2.0 * rng.random::<f64>() - 1.0);
+        if dim >= 2 {
+            p[1] += ay * (2.0 * rng.random::<f64>() - 1.0);
+        }
+    }
 }
 
 /// V Σ_j W(r_j, h) over an infinite lattice of spacing (sx, sy), h = η V^(1/D):
@@ -188,6 +241,18 @@ fn loading_velocity(loading: &LoadingSpec, x: [f64; 2], dim: usize) -> [f64; 2] 
                 [v0 * x[0] / radius, v0 * x[1] / radius]
             }
         }
+        LoadingSpec::RadialInflow { speed } => {
+            let r = if dim == 1 {
+                x[0].abs()
+            } else {
+                x[0].hypot(x[1])
+            };
+            if r > 0.0 {
+                [-speed * x[0] / r, -speed * x[1] / r]
+            } else {
+                [0.0, 0.0]
+            }
+        }
         LoadingSpec::CantileverMode {
             amplitude,
             length,
@@ -244,7 +309,11 @@ pub fn build_scene<const D: usize>(case: &LoadedCase) -> Scene<D> {
             (Some(p), EosSpec::IdealGas { gamma }) => p / ((gamma - 1.0) * body.density),
             _ => body.specific_internal_energy.unwrap_or(0.0),
         };
-        for p in lattice(&body.shape, sx, sy) {
+        let mut points = lattice(&body.shape, sx, sy);
+        if let Some(j) = body.jitter {
+            jitter_points(&mut points, j * sx, j * sy, D, body.seed.unwrap_or(0));
+        }
+        for p in points {
             let mut v = body.velocity.clone().unwrap_or_else(|| vec![0.0; D]);
             if let Some(load) = &spec.loading {
                 let lv = loading_velocity(load, p, D);

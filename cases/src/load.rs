@@ -475,6 +475,16 @@ pub fn validate(
                 )?;
                 2
             }
+            ShapeSpec::Annulus { inner, outer, .. } => {
+                positive(path, source, &key("shape.outer"), outer, "radius in metres")?;
+                if !(inner >= 0.0 && inner < outer) {
+                    return err(
+                        &key("shape"),
+                        format!("an annulus needs 0 <= inner < outer, got {inner}, {outer}"),
+                    );
+                }
+                2
+            }
         };
         if shape_dim != dim {
             return err(
@@ -502,6 +512,19 @@ pub fn validate(
                 "is [S_xx, S_yy, S_xy] of a 2-D case".into(),
             );
         }
+        if let Some(j) = b.jitter {
+            if !(0.0..0.5).contains(&j) {
+                return err(
+                    &key("jitter"),
+                    format!(
+                        "must lie in [0, 0.5) (a fraction of the spacing, 0.1 = ±10 %), got {j}"
+                    ),
+                );
+            }
+        }
+    }
+    if let Some(LoadingSpec::RadialInflow { speed }) = spec.loading {
+        positive(path, source, "loading.speed", speed, "speed in m/s")?;
     }
     for (a, ba) in spec.bodies.iter().enumerate() {
         for (b, bb) in spec.bodies.iter().enumerate().skip(a + 1) {
@@ -525,11 +548,14 @@ pub fn validate(
         }
         let inside = spec.bodies.iter().any(|b| {
             let (sx, sy) = crate::build::base_spacing(spec);
-            crate::build::lattice(&b.shape, sx * b.spacing_factor, sy * b.spacing_factor)
-                .iter()
-                .any(|p| {
-                    (0..dim).all(|d| p[d] >= probe.region.min[d] && p[d] <= probe.region.max[d])
-                })
+            crate::build::lattice_touches(
+                &b.shape,
+                sx * b.spacing_factor,
+                sy * b.spacing_factor,
+                &probe.region.min,
+                &probe.region.max,
+                bbox(&b.shape),
+            )
         });
         if !inside {
             return err(
@@ -706,6 +732,10 @@ fn bbox(s: &ShapeSpec) -> ([f64; 2], [f64; 2]) {
         ShapeSpec::Quadrant { centre, radius } => {
             (centre, [centre[0] + radius, centre[1] + radius])
         }
+        ShapeSpec::Annulus { centre, outer, .. } => (
+            [centre[0] - outer, centre[1] - outer],
+            [centre[0] + outer, centre[1] + outer],
+        ),
     }
 }
 

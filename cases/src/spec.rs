@@ -297,6 +297,12 @@ pub enum ShapeSpec {
         centre: [f64; 2],
         radius: f64,
     },
+    /// A ring around `centre`: inner ≤ r < outer.
+    Annulus {
+        centre: [f64; 2],
+        inner: f64,
+        outer: f64,
+    },
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -321,6 +327,14 @@ pub struct BodySpec {
     /// Initial in-plane deviatoric stress [S_xx, S_yy, S_xy] (Pa), 2-D only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_deviatoric_stress: Option<[f64; 3]>,
+    /// Random displacement of each lattice point, uniform in ±`jitter` times the
+    /// body's spacing along each axis (0.1 = ±10 %); a disordered start.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter: Option<f64>,
+    /// Seed of the jitter's random stream (with the particle's index in the body:
+    /// the same lattice at any thread count).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
 }
 
 fn one() -> f64 {
@@ -367,6 +381,8 @@ pub enum LoadingSpec {
     AxialStretch { v0: f64, half_length: f64 },
     /// v_r = v0 r / radius about the origin.
     RadialExpansion { v0: f64, radius: f64 },
+    /// v = -speed r̂: a uniform-speed inflow towards the origin (Noh 1987).
+    RadialInflow { speed: f64 },
     /// The first cantilever mode of Gray, Monaghan & Swift (2001): v_y = amplitude ·
     /// [M(cos kx' - cosh kx') - N(sin kx' - sinh kx')]/Q, x' = x - clamp_x, kL = 1.875.
     CantileverMode {

@@ -14,7 +14,22 @@ use rayon::prelude::*;
 pub struct NeighbourList {
     pub start: Vec<u32>,
     pub list: Vec<u32>,
+    /// Reused buffers of the search (no allocation once sizes have settled).
+    scratch: Scratch,
 }
+
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    cells: Vec<u32>,
+    cell_start: Vec<u32>,
+    fill: Vec<u32>,
+    sorted: Vec<u32>,
+    /// One list buffer per block of owners.
+    blocks: Vec<Vec<u32>>,
+}
+
+/// Owners per parallel work item of the search.
+const BLOCK: usize = 256;
 
 impl NeighbourList {
     #[inline]
@@ -28,74 +43,50 @@ impl NeighbourList {
 }
 
 /// A uniform grid of cells over the bounding box, particles sorted by cell.
-struct CellGrid<const D: usize> {
+struct CellGrid<'a, const D: usize> {
     origin: Vector<D>,
-    cell_size: f64,
+    inv_cell_size: f64,
     dims: [usize; D],
-    cell_start: Vec<u32>,
-    sorted: Vec<u32>,
+    cell_start: &'a [u32],
+    sorted: &'a [u32],
 }
 
-impl<const D: usize> CellGrid<D> {
-    fn new(positions: &[Vector<D>], min_cell_size: f64) -> Self {
-        let mut lo = Vector::<D>::from_element(f64::INFINITY);
-        let mut hi = Vector::<D>::from_element(f64::NEG_INFINITY);
-        for p in positions {
-            lo = lo.inf(p);
-            hi = hi.sup(p);
-        }
-        // A sparse cloud (fragments flying apart) must not allocate a huge grid:
-        // coarsen the cells until there are at most a few per particle.
-        let budget = 4 * positions.len() + 64;
-        let mut cell_size = min_cell_size;
-        let dims = loop {
-            let dims: [usize; D] =
-                std::array::from_fn(|k| (((hi[k] - lo[k]) / cell_size).floor() as usize) + 1);
-            if dims.iter().product::<usize>() <= budget {
-                break dims;
-            }
-            cell_size *= 1.5;
-        };
-        let n_cells: usize = dims.iter().product();
-        let cell_of = |p: &Vector<D>| -> usize {
-            let mut idx = 0;
-            for k in (0..D).rev() {
-                let c = (((p[k] - lo[k]) / cell_size) as usize).min(dims[k] - 1);
-                idx = idx * dims[k] + c;
-            }
-            idx
-        };
-        let cells: Vec<u32> = positions.par_iter().map(|p| cell_of(p) as u32).collect();
-        // Counting sort keeps particles of a cell in index order.
-        let mut cell_start = vec![0u32; n_cells + 1];
-        for &c in &cells {
-            cell_start[c as usize + 1] += 1;
-        }
-        for c in 0..n_cells {
-            cell_start[c + 1] += cell_start[c];
-        }
-        let mut fill = cell_start.clone();
-        let mut sorted = vec![0u32; positions.len()];
-        for (i, &c) in cells.iter().enumerate() {
-            sorted[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
-        }
-        CellGrid {
-            origin: lo,
-            cell_size,
-            dims,
-            cell_start,
-            sorted,
-        }
+fn grid_shape<const D: usize>(
+    positions: &[Vector<D>],
+    min_cell_size: f64,
+) -> (Vector<D>, f64, [usize; D]) {
+    let mut lo = Vector::<D>::from_element(f64::INFINITY);
+    let mut hi = Vector::<D>::from_element(f64::NEG_INFINITY);
+    for p in positions {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
     }
+    // A sparse cloud (fragments flying apart) must not allocate a huge grid:
+    // coarsen the cells until there are at most a few per particle.
+    let budget = 4 * positions.len() + 64;
+    let mut cell_size = min_cell_size;
+    loop {
+        let dims: [usize; D] =
+            std::array::from_fn(|k| (((hi[k] - lo[k]) / cell_size).floor() as usize) + 1);
+        if dims.iter().product::<usize>() <= budget {
+            return (lo, cell_size, dims);
+        }
+        cell_size *= 1.5;
+    }
+}
 
+impl<const D: usize> CellGrid<'_, D> {
+    #[inline]
     fn coords(&self, p: &Vector<D>) -> [usize; D] {
         std::array::from_fn(|k| {
-            (((p[k] - self.origin[k]) / self.cell_size) as usize).min(self.dims[k] - 1)
+            (((p[k] - self.origin[k]) * self.inv_cell_size) as usize).min(self.dims[k] - 1)
         })
     }
 
-    /// Calls `f` for every particle in the 3^D block of cells around `p`, in a fixed order.
+    /// Calls `f` for every particle in the 3^D block of cells around `p`. The cells
+    /// of a block that are adjacent in x are adjacent in `sorted`, so each row of
+    /// the block is one contiguous range.
+    #[inline]
     fn for_each_near(&self, p: &Vector<D>, mut f: impl FnMut(u32)) {
         let c = self.coords(p);
         let mut lo = [0usize; D];
@@ -104,23 +95,24 @@ impl<const D: usize> CellGrid<D> {
             lo[k] = c[k].saturating_sub(1);
             hi[k] = (c[k] + 1).min(self.dims[k] - 1);
         }
+        // Odometer over the rows (dimensions 1..D); dimension 0 is the range.
         let mut cur = lo;
         loop {
             let mut idx = 0;
-            for k in (0..D).rev() {
+            for k in (1..D).rev() {
                 idx = idx * self.dims[k] + cur[k];
             }
+            let row = idx * self.dims[0];
             let (a, b) = (
-                self.cell_start[idx] as usize,
-                self.cell_start[idx + 1] as usize,
+                self.cell_start[row + lo[0]] as usize,
+                self.cell_start[row + hi[0] + 1] as usize,
             );
             for &j in &self.sorted[a..b] {
                 f(j);
             }
-            // Odometer over the block.
-            let mut k = 0;
+            let mut k = 1;
             loop {
-                if k == D {
+                if k >= D {
                     return;
                 }
                 if cur[k] < hi[k] {
@@ -141,42 +133,104 @@ pub fn find_neighbours<const D: usize>(
     n_owners: usize,
     extent: f64,
 ) -> NeighbourList {
+    let mut nl = NeighbourList::default();
+    find_neighbours_into(&mut nl, positions, smoothing_lengths, n_owners, extent);
+    nl
+}
+
+/// As `find_neighbours`, reusing the buffers of `nl`.
+pub fn find_neighbours_into<const D: usize>(
+    nl: &mut NeighbourList,
+    positions: &[Vector<D>],
+    smoothing_lengths: &[f64],
+    n_owners: usize,
+    extent: f64,
+) {
+    nl.start.clear();
+    nl.start.push(0);
+    nl.list.clear();
     if positions.is_empty() {
-        return NeighbourList {
-            start: vec![0],
-            list: Vec::new(),
-        };
+        return;
     }
     let h_max = smoothing_lengths.iter().cloned().fold(0.0, f64::max);
-    let grid = CellGrid::new(positions, extent * h_max);
-    let per_owner: Vec<Vec<u32>> = (0..n_owners)
-        .into_par_iter()
-        .map(|i| {
-            let mut mine = Vec::with_capacity(32);
-            let (xi, hi) = (positions[i], smoothing_lengths[i]);
-            grid.for_each_near(&xi, |j| {
-                let j_us = j as usize;
-                if j_us == i {
-                    return;
-                }
-                let support = extent * hi.max(smoothing_lengths[j_us]);
-                if (positions[j_us] - xi).norm_squared() < support * support {
-                    mine.push(j);
-                }
-            });
-            mine.sort_unstable();
-            mine
-        })
-        .collect();
-    let mut start = Vec::with_capacity(n_owners + 1);
-    start.push(0u32);
-    let total: usize = per_owner.iter().map(Vec::len).sum();
-    let mut list = Vec::with_capacity(total);
-    for l in per_owner {
-        list.extend_from_slice(&l);
-        start.push(list.len() as u32);
+    let (origin, cell_size, dims) = grid_shape(positions, extent * h_max);
+    let n_cells: usize = dims.iter().product();
+    let inv_cell_size = 1.0 / cell_size;
+    let sc = &mut nl.scratch;
+    let cell_of = |p: &Vector<D>| -> u32 {
+        let mut idx = 0;
+        for k in (0..D).rev() {
+            let c = (((p[k] - origin[k]) * inv_cell_size) as usize).min(dims[k] - 1);
+            idx = idx * dims[k] + c;
+        }
+        idx as u32
+    };
+    sc.cells.resize(positions.len(), 0);
+    sc.cells
+        .par_iter_mut()
+        .zip(positions.par_iter())
+        .with_min_len(4096)
+        .for_each(|(c, p)| *c = cell_of(p));
+    // Counting sort keeps particles of a cell in index order.
+    sc.cell_start.clear();
+    sc.cell_start.resize(n_cells + 1, 0);
+    for &c in &sc.cells {
+        sc.cell_start[c as usize + 1] += 1;
     }
-    NeighbourList { start, list }
+    for c in 0..n_cells {
+        sc.cell_start[c + 1] += sc.cell_start[c];
+    }
+    sc.fill.clear();
+    sc.fill.extend_from_slice(&sc.cell_start);
+    sc.sorted.resize(positions.len(), 0);
+    for (i, &c) in sc.cells.iter().enumerate() {
+        sc.sorted[sc.fill[c as usize] as usize] = i as u32;
+        sc.fill[c as usize] += 1;
+    }
+    let grid = CellGrid {
+        origin,
+        inv_cell_size,
+        dims,
+        cell_start: &sc.cell_start,
+        sorted: &sc.sorted,
+    };
+    let n_blocks = n_owners.div_ceil(BLOCK);
+    if sc.blocks.len() < n_blocks {
+        sc.blocks.resize_with(n_blocks, Vec::new);
+    }
+    // Lengths of each owner's list, written into start[1..] and summed afterwards.
+    nl.start.resize(n_owners + 1, 0);
+    sc.blocks[..n_blocks]
+        .par_iter_mut()
+        .zip(nl.start[1..].par_chunks_mut(BLOCK))
+        .enumerate()
+        .for_each(|(b, (buf, lens))| {
+            buf.clear();
+            for (k, len) in lens.iter_mut().enumerate() {
+                let i = b * BLOCK + k;
+                let first = buf.len();
+                let (xi, hi) = (positions[i], smoothing_lengths[i]);
+                grid.for_each_near(&xi, |j| {
+                    let j_us = j as usize;
+                    if j_us == i {
+                        return;
+                    }
+                    let support = extent * hi.max(smoothing_lengths[j_us]);
+                    if (positions[j_us] - xi).norm_squared() < support * support {
+                        buf.push(j);
+                    }
+                });
+                buf[first..].sort_unstable();
+                *len = (buf.len() - first) as u32;
+            }
+        });
+    for i in 0..n_owners {
+        nl.start[i + 1] += nl.start[i];
+    }
+    nl.list.reserve(nl.start[n_owners] as usize);
+    for buf in &sc.blocks[..n_blocks] {
+        nl.list.extend_from_slice(buf);
+    }
 }
 
 #[cfg(test)]

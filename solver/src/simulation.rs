@@ -460,10 +460,11 @@ impl<const D: usize> Simulation<D> {
                 self.view.grad_h[i] = omega;
             }
         }
-        self.response = physics::material_response(s, &s.density, &self.scene.materials);
+        physics::material_response_into(s, &s.density, &self.scene.materials, &mut self.response);
         physics::fill_owner_view(&self.physics, s, &s.density, &self.response, &mut self.view);
         boundary::mirror_into_view(&self.scene.mirrors, &ghosts, n, &mut self.view);
-        let mut derivs = physics::pair_loop(&self.physics, &self.view, &self.neighbours, n);
+        let mut derivs = std::mem::take(&mut self.derivatives);
+        physics::pair_loop_into(&self.physics, &self.view, &self.neighbours, n, &mut derivs);
         if self.physics.strength {
             derivs.par_iter_mut().enumerate().for_each(|(i, d)| {
                 let g = self.response[i].shear_modulus;

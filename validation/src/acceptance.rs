@@ -130,6 +130,9 @@ pub fn analyse(run_dir: &Path) -> Result<Vec<Check>, AcceptanceError> {
         Some("tensile_rod") => checks.extend(tensile_rod(&rec, &validation)?),
         Some("flyer_plate") => checks.extend(flyer_plate(&rec, &validation)?),
         Some("tensile_disk") => checks.extend(tensile_disk(&rec, &validation)?),
+        Some("noh") => checks.extend(noh(&rec, &validation)?),
+        Some("clumping") => checks.extend(clumping(&rec, &validation)?),
+        Some("robustness") => checks.extend(robustness(&rec, &validation)?),
         Some(other) => {
             return Err(rec.missing(format!("a reference for validation kind `{other}`")));
         }
@@ -962,4 +965,299 @@ fn tensile_disk(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptan
         );
     }
     Ok(checks)
+}
+
+/// What a Noh run shows against the exact solution (Noh 1987, see [`crate::noh`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NohAnalysis {
+    /// Time of the last snapshot (s).
+    pub time: f64,
+    /// The exact solution's parameters.
+    pub problem: crate::noh::Noh,
+    /// Radially binned density of the last snapshot.
+    pub profile: Vec<crate::noh::RadialBin>,
+    /// Outermost radius (m) where the binned density falls through the mid value
+    /// between ρ2 and the exact pre-shock density at the shock.
+    pub shock_radius: f64,
+    /// Mean density over `post_shock_window` (kg/m³).
+    pub post_shock_density: f64,
+    /// Mean density within `wall_radius` of the origin (kg/m³).
+    pub wall_density: f64,
+}
+
+/// The Noh analysis of the run in `run_dir`.
+pub fn noh_analysis(run_dir: &Path) -> Result<NohAnalysis, AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    let validation = rec.spec("/validation")?.clone();
+    noh_stats(&rec, &validation)
+}
+
+fn pair(v: &Value, key: &str) -> Option<(f64, f64)> {
+    let a = v.get(key)?.as_array()?;
+    Some((a.first()?.as_f64()?, a.get(1)?.as_f64()?))
+}
+
+fn noh_stats(rec: &Record, validation: &Value) -> Result<NohAnalysis, AcceptanceError> {
+    let gamma = rec
+        .material_of_body(0)?
+        .pointer("/eos/gamma")
+        .and_then(Value::as_f64)
+        .ok_or_else(|| rec.missing("an ideal-gas γ for body 0"))?;
+    let problem = crate::noh::Noh {
+        gamma,
+        rho0: rec.spec_f64("/bodies/0/density")?,
+        speed: rec.spec_f64("/loading/speed")?,
+        dimension: rec.summary.dimension,
+    };
+    let spacing = rec
+        .summary
+        .extra
+        .get("spacing")
+        .and_then(Value::as_f64)
+        .ok_or_else(|| rec.missing("spacing"))?;
+    let (t, snap) = rec.snapshot(0)?;
+    let x = rec.column(&snap, "x")?;
+    let zeros = vec![0.0; x.len()];
+    let y = snap.column("y").unwrap_or(&zeros);
+    let rho = rec.column(&snap, "rho")?;
+    let width = num(validation, "bin_width").unwrap_or(0.5 * spacing);
+    let profile = crate::noh::radial_profile(x, y, rho, width);
+    let rs = problem.shock_radius(t);
+    let level = 0.5 * (problem.post_shock_density() + problem.pre_shock_density(rs, t));
+    let shock_radius = crate::noh::outermost_fall(&profile, level).unwrap_or(f64::NAN);
+    let (r0, r1) = pair(validation, "post_shock_window").unwrap_or((0.25 * rs, 0.75 * rs));
+    let post_shock_density = crate::noh::annulus_mean(x, y, rho, r0, r1).unwrap_or(f64::NAN);
+    let wall = num(validation, "wall_radius").unwrap_or(0.15 * rs);
+    let wall_density = crate::noh::annulus_mean(x, y, rho, 0.0, wall).unwrap_or(f64::NAN);
+    Ok(NohAnalysis {
+        time: t,
+        problem,
+        profile,
+        shock_radius,
+        post_shock_density,
+        wall_density,
+    })
+}
+
+fn noh(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
+    let a = noh_stats(rec, validation)?;
+    let rho2 = a.problem.post_shock_density();
+    let rs = a.problem.shock_radius(a.time);
+    let tol = |k: &str, d: f64| num(validation, k).unwrap_or(d);
+    let (r0, r1) = pair(validation, "post_shock_window").unwrap_or((0.25 * rs, 0.75 * rs));
+    let deficit = 1.0 - a.wall_density / rho2;
+    Ok(vec![
+        Check::within_relative(
+            "noh.post_shock_density",
+            a.post_shock_density,
+            rho2,
+            tol("density_tolerance", 0.1),
+        )
+        .with_note(format!(
+            "mean ρ over r ∈ [{r0}, {r1}] against ρ0((γ+1)/(γ-1))^d (Noh 1987)"
+        )),
+        Check::within_relative(
+            "noh.shock_radius",
+            a.shock_radius,
+            rs,
+            tol("shock_tolerance", 0.05),
+        )
+        .with_note(format!(
+            "radius (m) where the binned ρ falls through the mid value at t = {:.3} s: shock speed {:.4} against (γ-1)u/2 = {:.4}",
+            a.time,
+            a.shock_radius / a.time,
+            a.problem.shock_speed()
+        )),
+        Check::at_most("noh.wall_heating_density_deficit", deficit, 1.0).with_note(format!(
+            "reported, not gated: 1 - ρ/ρ2 of the mean density {:.3} within r = {} (the wall-heating error at the origin; the bound only refuses NaN)",
+            a.wall_density,
+            tol("wall_radius", 0.15 * rs)
+        )),
+    ])
+}
+
+/// Tensile clumping of a run: the smallest pair distance over time and the
+/// nearest-neighbour distances at the end, in units of the initial spacing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Clumping {
+    /// min over the history of min_pair_distance / spacing.
+    pub min_over_time: f64,
+    /// Time (s) of that minimum.
+    pub time_of_min: f64,
+    /// Histogram of each particle's nearest-neighbour distance / spacing in the last
+    /// snapshot: `(lower edge, count)` for bins of width `HISTOGRAM_BIN`, the last
+    /// bin holding everything from its edge up (including particles with no
+    /// neighbour within 2 spacings).
+    pub histogram: Vec<(f64, usize)>,
+    /// Fraction of the particles whose nearest neighbour is closer than half the
+    /// spacing at the end.
+    pub fraction_below_half: f64,
+}
+
+/// Width of a [`Clumping::histogram`] bin, in units of the spacing.
+pub const HISTOGRAM_BIN: f64 = 0.1;
+/// Bins of [`Clumping::histogram`]: [0, 0.1), ..., [1.9, 2.0), [2.0, ∞).
+pub const HISTOGRAM_BINS: usize = 21;
+
+/// Nearest-neighbour distance of each point (∞ if none within `reach`), by a cell
+/// grid of size `reach`.
+pub fn nearest_neighbour_distances(x: &[f64], y: &[f64], reach: f64) -> Vec<f64> {
+    use std::collections::HashMap;
+    let cell = |i: usize| ((x[i] / reach).floor() as i64, (y[i] / reach).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for i in 0..x.len() {
+        grid.entry(cell(i)).or_default().push(i);
+    }
+    (0..x.len())
+        .map(|i| {
+            let (cx, cy) = cell(i);
+            let mut best = f64::INFINITY;
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for &j in grid.get(&(cx + dx, cy + dy)).into_iter().flatten() {
+                        if j != i {
+                            let d = (x[i] - x[j]).hypot(y[i] - y[j]);
+                            if d <= reach {
+                                best = best.min(d);
+                            }
+                        }
+                    }
+                }
+            }
+            best
+        })
+        .collect()
+}
+
+/// The clumping record of the run in `run_dir`.
+pub fn clumping_analysis(run_dir: &Path) -> Result<Clumping, AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    clumping_stats(&rec)
+}
+
+fn clumping_stats(rec: &Record) -> Result<Clumping, AcceptanceError> {
+    let spacing = rec
+        .summary
+        .extra
+        .get("spacing")
+        .and_then(Value::as_f64)
+        .ok_or_else(|| rec.missing("spacing"))?;
+    let h = rec.history()?;
+    let t = rec.column(&h, "time")?;
+    let d = rec.column(&h, "min_pair_distance")?;
+    let (mut min_over_time, mut time_of_min) = (f64::INFINITY, f64::NAN);
+    for (&ti, &di) in t.iter().zip(d) {
+        // A NaN distance is the worst case, not one to skip.
+        if di.is_nan() || di / spacing < min_over_time {
+            min_over_time = if di.is_nan() { f64::NAN } else { di / spacing };
+            time_of_min = ti;
+            if di.is_nan() {
+                break;
+            }
+        }
+    }
+    let (_, snap) = rec.snapshot(0)?;
+    let x = rec.column(&snap, "x")?;
+    let zeros = vec![0.0; x.len()];
+    let y = snap.column("y").unwrap_or(&zeros);
+    let nn = nearest_neighbour_distances(x, y, 2.0 * spacing);
+    let mut counts = vec![0usize; HISTOGRAM_BINS];
+    for &r in &nn {
+        let k = ((r / spacing) / HISTOGRAM_BIN) as usize;
+        counts[k.min(HISTOGRAM_BINS - 1)] += 1;
+    }
+    let below = nn.iter().filter(|&&r| r < 0.5 * spacing).count();
+    Ok(Clumping {
+        min_over_time,
+        time_of_min,
+        histogram: counts
+            .into_iter()
+            .enumerate()
+            .map(|(k, c)| (k as f64 * HISTOGRAM_BIN, c))
+            .collect(),
+        fraction_below_half: below as f64 / nn.len().max(1) as f64,
+    })
+}
+
+fn clumping(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
+    let c = clumping_stats(rec)?;
+    let threshold = num(validation, "clumping_threshold").unwrap_or(0.5);
+    let histogram: Vec<String> = c
+        .histogram
+        .iter()
+        .map(|(lo, n)| format!("{lo:.1}:{n}"))
+        .collect();
+    Ok(vec![
+        Check::at_least("clumping.min_pair_distance_over_spacing", c.min_over_time, threshold)
+            .with_note(format!(
+                "smallest pair distance / initial spacing over the run (at t = {:.4e} s); below {threshold} flags tensile clumping",
+                c.time_of_min
+            )),
+        Check::at_most("clumping.fraction_nearest_below_half_spacing", c.fraction_below_half, 0.01)
+            .with_note(format!(
+                "particles whose nearest neighbour at the end is closer than half the spacing; histogram of nearest distance / spacing (lower edge:count) {}",
+                histogram.join(" ")
+            )),
+    ])
+}
+
+/// Stability of a hard run from its record: completed (the caller's
+/// `run.reached_end_time` covers a stopped run), no monitor warnings, the smallest
+/// time step above the monitor's floor, the energy budget closed within
+/// `energy_tolerance` at every history row, and no non-finite value in the last
+/// snapshot.
+pub fn robustness_checks(
+    run_dir: &Path,
+    energy_tolerance: f64,
+) -> Result<Vec<Check>, AcceptanceError> {
+    let rec = Record {
+        dir: run_dir,
+        summary: read_summary(run_dir)?,
+    };
+    robustness_of(&rec, energy_tolerance)
+}
+
+fn robustness_of(rec: &Record, energy_tolerance: f64) -> Result<Vec<Check>, AcceptanceError> {
+    let extra = &rec.summary.extra;
+    let monitor = extra
+        .get("monitor")
+        .ok_or_else(|| rec.missing("monitor in the summary"))?;
+    let completed = extra.get("outcome").and_then(Value::as_str) == Some("completed");
+    let warnings = monitor
+        .get("warnings")
+        .and_then(Value::as_array)
+        .map_or(f64::NAN, |w| w.len() as f64);
+    let min_dt = num(monitor, "min_dt_over_initial").unwrap_or(f64::NAN);
+    let floor = rec.spec_f64("/numerics/min_dt_fraction").unwrap_or(1e-4);
+    let max_err = num(monitor, "max_energy_error").unwrap_or(f64::NAN);
+    let (_, snap) = rec.snapshot(0)?;
+    let non_finite = snap
+        .data
+        .iter()
+        .flatten()
+        .filter(|v| !v.is_finite())
+        .count();
+    Ok(vec![
+        Check::at_least("run.completed", if completed { 1.0 } else { 0.0 }, 1.0)
+            .with_note("outcome `completed`: the run reached its end time"),
+        Check::at_most("monitor.warnings", warnings, 0.0)
+            .with_note("kinds of stability-monitor warning raised"),
+        Check::at_least("monitor.min_dt_over_initial", min_dt, floor).with_note(
+            "smallest physics time step over the first; the floor is numerics.min_dt_fraction",
+        ),
+        Check::at_most("monitor.max_energy_error", max_err, energy_tolerance)
+            .with_note("largest |E(t) - E(0) - W_boundary| / E_scale over the history"),
+        Check::at_most("snapshot.non_finite_values", non_finite as f64, 0.0)
+            .with_note("NaN or infinite entries in the last snapshot"),
+    ])
+}
+
+fn robustness(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
+    robustness_of(rec, num(validation, "max_energy_error").unwrap_or(0.02))
 }

@@ -3,7 +3,7 @@
 //!
 //! This crate knows nothing of the solver: it reads what a run recorded
 //! ([`record`]) and compares it with references computed here from the literature
-//! ([`riemann`], [`piston`], [`plate`], [`grady_kipp`], [`weibull`]) through the
+//! ([`riemann`], [`noh`], [`piston`], [`plate`], [`grady_kipp`], [`weibull`]) through the
 //! [`metrics`] and the [`check`] records. SI units throughout.
 
 #![warn(missing_docs)]
@@ -13,9 +13,11 @@ pub mod check;
 pub mod flyer;
 pub mod grady_kipp;
 pub mod metrics;
+pub mod noh;
 pub mod piston;
 pub mod plate;
 pub mod record;
+pub mod reference;
 pub mod riemann;
 mod roots;
 pub mod visar;

@@ -157,9 +157,23 @@ pub fn material_response<const D: usize>(
     density: &[f64],
     materials: &[Material],
 ) -> Vec<Response> {
-    (0..state.len())
-        .into_par_iter()
-        .map(|i| {
+    let mut out = Vec::new();
+    material_response_into(state, density, materials, &mut out);
+    out
+}
+
+/// As `material_response`, into a reused buffer.
+pub fn material_response_into<const D: usize>(
+    state: &ParticleState<D>,
+    density: &[f64],
+    materials: &[Material],
+    out: &mut Vec<Response>,
+) {
+    out.resize(state.len(), Response::default());
+    out.par_iter_mut()
+        .with_min_len(512)
+        .enumerate()
+        .for_each(|(i, out)| {
             let mat = &materials[state.material[i] as usize];
             let rho = density[i];
             let e = state.specific_internal_energy[i];
@@ -167,14 +181,13 @@ pub fn material_response<const D: usize>(
             let (shear_modulus, yield_stress) =
                 mat.strength
                     .modulus_and_yield(rho, e, pressure, state.plastic_strain[i]);
-            Response {
+            *out = Response {
                 pressure,
                 sound_speed: c2.sqrt(),
                 shear_modulus,
                 yield_stress,
-            }
-        })
-        .collect()
+            };
+        });
 }
 
 /// Fills the owner part of the pair view from the state and the material response.
@@ -186,7 +199,6 @@ pub fn fill_owner_view<const D: usize>(
     view: &mut PairView<D>,
 ) {
     let n = state.len();
-    let grad_h = &view.grad_h[..n].to_vec();
     view.position[..n].copy_from_slice(&state.position);
     view.velocity[..n].copy_from_slice(&state.velocity);
     view.mass[..n].copy_from_slice(&state.mass);
@@ -196,9 +208,11 @@ pub fn fill_owner_view<const D: usize>(
         .par_iter_mut()
         .zip(response)
         .for_each(|(c, r)| *c = r.sound_speed);
+    let grad_h = &view.grad_h[..n];
     view.stress_over_rho2[..n]
         .par_iter_mut()
         .zip(view.artificial_stress[..n].par_iter_mut())
+        .with_min_len(512)
         .enumerate()
         .for_each(|(i, (s, r))| {
             let sigma = hydro::total_stress(physics, state, i, response[i].pressure);
@@ -219,14 +233,29 @@ pub fn pair_loop<const D: usize>(
     neighbours: &NeighbourList,
     n_owners: usize,
 ) -> Vec<Derivative<D>> {
+    let mut out = Vec::new();
+    pair_loop_into(physics, view, neighbours, n_owners, &mut out);
+    out
+}
+
+/// As `pair_loop`, into a reused buffer.
+pub fn pair_loop_into<const D: usize>(
+    physics: &Physics,
+    view: &PairView<D>,
+    neighbours: &NeighbourList,
+    n_owners: usize,
+    out: &mut Vec<Derivative<D>>,
+) {
+    out.resize(n_owners, Derivative::default());
     let kernel = physics.kernel;
     let w_ref = physics
         .artificial_stress
         .map(|_| kernel.value(1.0 / physics.h_over_spacing, 1.0, D));
     let grad_h = physics.density == DensityUpdate::Summation;
-    (0..n_owners)
-        .into_par_iter()
-        .map(|i| {
+    out.par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(i, out)| {
             let mut d = Derivative::<D>::default();
             let (xi, vi, hi, rhoi) = (
                 view.position[i],
@@ -314,9 +343,8 @@ pub fn pair_loop<const D: usize>(
             } else {
                 raw_gradient
             };
-            d
-        })
-        .collect()
+            *out = d;
+        });
 }
 
 /// Summation density with each particle's own h, ρ_i = Σ_j m_j W(r_ij, h_i), and the
