@@ -3,7 +3,7 @@
 //! may panic or hang: each input must return (Ok or an error) within a second, and
 //! the whole run within its budget.
 //!
-//! CI runs `SHATTER_FUZZ_CASES` inputs per target (default 1000: a few seconds); a
+//! CI runs `SHATTER_FUZZ_CASES` inputs per target (default 3000: about 5 s); a
 //! longer run: `SHATTER_FUZZ_CASES=1000000 cargo test --release --test acceptance fuzz`.
 
 use crate::common::{root, scratch};
@@ -20,7 +20,7 @@ fn cases() -> u32 {
     std::env::var("SHATTER_FUZZ_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(1000)
+        .unwrap_or(3000)
 }
 
 /// A slower input than this is a hang.
@@ -76,11 +76,42 @@ where
 
 /// Tokens a mutation may insert: TOML structure, extreme numbers, known keys.
 const TOKENS: &[&str] = &[
-    "-", "0", "-1", "1e308", "-1e308", "nan", "inf", "-inf", "1e-320", "[", "]", "=", "\"",
-    "'", "\n", "{", "}", ".", ",", "#", "\\", "[[bodies]]\n", "[[boundaries]]\n",
-    "[loading]\n", "kind = \"radial_inflow\"\n", "jitter = 0.49\n", "seed = 18446744073709551615\n",
-    "99999999999", "999999999999999999999", "nx = 0\n", "[tiers.quick]\n", "\u{0}",
-    "\u{feff}", "é", "true", "[]",
+    "-",
+    "0",
+    "-1",
+    "1e308",
+    "-1e308",
+    "nan",
+    "inf",
+    "-inf",
+    "1e-320",
+    "[",
+    "]",
+    "=",
+    "\"",
+    "'",
+    "\n",
+    "{",
+    "}",
+    ".",
+    ",",
+    "#",
+    "\\",
+    "[[bodies]]\n",
+    "[[boundaries]]\n",
+    "[loading]\n",
+    "kind = \"radial_inflow\"\n",
+    "jitter = 0.49\n",
+    "seed = 18446744073709551615\n",
+    "99999999999",
+    "999999999999999999999",
+    "nx = 0\n",
+    "[tiers.quick]\n",
+    "\u{0}",
+    "\u{feff}",
+    "é",
+    "true",
+    "[]",
 ];
 
 #[derive(Clone, Debug)]
@@ -185,7 +216,9 @@ fn case_loader_survives_mutated_case_files() {
         proptest::collection::vec(mutation(), 1..8),
     )
         .prop_map(|(seed, ms)| mutate(seed, &ms));
-    fuzz("case loader, mutated case files", strategy, |b| load_bytes(b));
+    fuzz("case loader, mutated case files", strategy, |b| {
+        load_bytes(b)
+    });
 }
 
 /// Overrides are input too: `--set KEY=VALUE` with keys and values from the case
@@ -193,15 +226,42 @@ fn case_loader_survives_mutated_case_files() {
 #[test]
 fn case_loader_survives_arbitrary_overrides() {
     let keys = proptest::sample::select(vec![
-        "resolution.nx", "resolution.ny", "time.end", "bodies.0.jitter", "bodies.0.seed",
-        "bodies.0.shape.radius", "bodies.0.shape", "loading.speed", "loading.kind",
-        "loading", "physics.packages", "numerics.cfl", "bodies.9.density", "tiers",
-        "output.probes.0.region.max", "boundaries.0.normal", "materials.x.eos", "",
+        "resolution.nx",
+        "resolution.ny",
+        "time.end",
+        "bodies.0.jitter",
+        "bodies.0.seed",
+        "bodies.0.shape.radius",
+        "bodies.0.shape",
+        "loading.speed",
+        "loading.kind",
+        "loading",
+        "physics.packages",
+        "numerics.cfl",
+        "bodies.9.density",
+        "tiers",
+        "output.probes.0.region.max",
+        "boundaries.0.normal",
+        "materials.x.eos",
+        "",
     ]);
     let values = prop_oneof![
         proptest::sample::select(vec![
-            "0", "-1", "1e308", "nan", "inf", "[]", "[1,2]", "{}", "\"x\"", "true",
-            "99999999999999999999", "0.5", "[\"hydro\"]", "{ kind = \"radial_inflow\", speed = 1 }",
+            "0",
+            "-1",
+            "1e308",
+            "nan",
+            "inf",
+            "[]",
+            "[1,2]",
+            "{}",
+            "\"x\"",
+            "true",
+            "99999999999999999999",
+            "100000000",
+            "0.5",
+            "[\"hydro\"]",
+            "{ kind = \"radial_inflow\", speed = 1 }",
         ])
         .prop_map(str::to_string),
         "[ -~]{0,24}",
@@ -243,8 +303,7 @@ fn record_csv_readers_survive_arbitrary_bytes() {
 /// The first lines of the real reference files, as seeds.
 fn reference_head(name: &str, lines: usize) -> Vec<u8> {
     let path = root().join("../shared/reference/expanding_tube").join(name);
-    let text = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     text.lines()
         .take(lines)
         .collect::<Vec<_>>()

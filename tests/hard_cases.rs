@@ -148,7 +148,10 @@ fn sod_from_a_jittered_lattice_stays_within_tolerance() {
         let last = outcome.summary.snapshots.last().unwrap();
         files.push(std::fs::read(d.join(&last.file)).unwrap());
     }
-    assert!(files[0] == files[1], "jittered Sod differs between 1 and 2 threads");
+    assert!(
+        files[0] == files[1],
+        "jittered Sod differs between 1 and 2 threads"
+    );
     assert!(dir.join("summary.json").exists());
 }
 

@@ -99,7 +99,14 @@ pub fn parse_visar_trace(text: &str, path: &Path) -> Result<Vec<(f64, f64)>, Ref
                 ));
             }
         }
-        trace.push((t, 1e3 * v));
+        let v = 1e3 * v;
+        if !v.is_finite() {
+            return Err(err(
+                i + 1,
+                format!("velocity {} km/s overflows in m/s", fields[1]),
+            ));
+        }
+        trace.push((t, v));
     }
     if trace.is_empty() {
         return Err(ReferenceError::Empty {
@@ -128,8 +135,10 @@ pub fn parse_fragment_masses(text: &str, path: &Path) -> Result<Vec<f64>, Refere
             continue;
         }
         let first = line.split_whitespace().next().unwrap_or_default();
-        let grams = finite(first)
-            .filter(|&g| g > 0.0)
+        // Positive in kg too: a mass of 1e-322 g underflows to zero.
+        let kg = finite(first)
+            .map(|g| 1e-3 * g)
+            .filter(|&kg| kg > 0.0)
             .ok_or_else(|| ReferenceError::Line {
                 path: path.to_owned(),
                 line: i + 1,
@@ -137,7 +146,7 @@ pub fn parse_fragment_masses(text: &str, path: &Path) -> Result<Vec<f64>, Refere
                     "fragment mass {first:?} is not a positive number (g); comment lines start with #"
                 ),
             })?;
-        masses.push(1e-3 * grams);
+        masses.push(kg);
     }
     if masses.is_empty() {
         return Err(ReferenceError::Empty {
@@ -222,6 +231,9 @@ mod tests {
         let e = parse_visar_trace("2e-6 0.1\n1e-6 0.2\n", p).unwrap_err();
         assert!(matches!(e, ReferenceError::Line { line: 2, .. }), "{e}");
         assert!(parse_visar_trace("inf 0.1\n", p).is_err());
+        // Found by the fuzzer: values finite in the file but not in SI units.
+        assert!(parse_visar_trace("0 1e308\n", p).is_err());
+        assert!(parse_fragment_masses("5e-324\n", Path::new("f.txt")).is_err());
         let e = parse_visar_trace("\n# only a comment\n", p).unwrap_err();
         assert!(matches!(e, ReferenceError::Empty { .. }), "{e}");
         let t = parse_visar_trace("0.0\t0.1\r\n1e-6\t0.2\r\n", p).unwrap();
