@@ -9,7 +9,7 @@ use shatter_cases::load_case;
 
 /// Benz-Asphaug seeding at 100x25: the count law holds to rounding, the flaws-per-node
 /// histogram matches random assignment stopped at full coverage (χ² p > 0.01), and the
-/// total is the coupon-collector N·H_N within 10 %; for the rod's k, m and another pair.
+/// total is the coupon-collector N·H_N within 3σ (σ = πN/√6); for the rod's k, m and another pair.
 #[test]
 fn benz_asphaug_flaws_follow_the_weibull_law() {
     for (k, m, tag) in [("8.8e10", "2.63", "rod"), ("3.0e12", "5.0", "other")] {
@@ -30,8 +30,8 @@ fn benz_asphaug_flaws_follow_the_weibull_law() {
         );
         assert!(p > 0.01, "{tag}: flaws per node χ² p = {p}");
         assert!(
-            (total / coupon - 1.0).abs() < 0.1,
-            "{tag}: {total} flaws against N·H_N = {coupon}"
+            (total - coupon).abs() < 3.0 * shatter_validation::weibull::coupon_collector_std(2500),
+            "{tag}: {total} flaws against N·H_N = {coupon} (3σ)"
         );
     }
 }

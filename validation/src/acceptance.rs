@@ -499,8 +499,8 @@ fn tensile_rod(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptanc
             .with_note("max |j - kVε_j^m| over sorted thresholds"),
         Check::at_least("weibull.flaws_per_node_chi2_p", p, 0.01)
             .with_note("against random assignment stopped at full coverage"),
-        Check::within_relative("weibull.total_flaws", total, coupon, 0.1)
-            .with_note("against N·H_N"),
+        Check::within_absolute("weibull.total_flaws", total, coupon, 3.0 * crate::weibull::coupon_collector_std(rec.summary.n_particles as usize))
+            .with_note("against N·H_N, within 3σ = 3πN/√6 (the total is Gumbel-distributed, σ/mean ≈ 1.28/ln N)"),
     ])
 }
 

@@ -193,6 +193,14 @@ pub fn chi_square_test_with_constraints(
     (stat, dof, p)
 }
 
+/// Standard deviation of the coupon-collector total, π N/√6 for large N (the
+/// number of draws to cover N nodes is N(ln N + G) with G Gumbel-distributed;
+/// Erdős & Rényi 1961): about 12 % of the mean at N = 40 000, so a single seeding's
+/// total is not expected within a few per cent of N·H_N.
+pub fn coupon_collector_std(n: usize) -> f64 {
+    std::f64::consts::PI * n as f64 / 6f64.sqrt()
+}
+
 /// Expected number of uniform draws to cover all `n` nodes (coupon collector):
 /// n H_n ≈ n ln n + γ n + 1/2 (e.g. Feller, An Introduction to Probability Theory,
 /// vol. 1, §IX.3).
