@@ -1,5 +1,6 @@
 //! Helpers shared by the acceptance tests.
 
+use shatter_validation::Check;
 use std::path::{Path, PathBuf};
 
 /// Repository root.
@@ -20,7 +21,20 @@ pub fn case_file(name: &str) -> PathBuf {
     root().join("cases").join(format!("{name}.toml"))
 }
 
-#[allow(dead_code)]
-pub fn exists(p: &Path) -> bool {
-    p.exists()
+/// The check called `name` (panics, listing the checks, when there is none).
+pub fn check<'a>(checks: &'a [Check], name: &str) -> &'a Check {
+    checks
+        .iter()
+        .find(|c| c.name == name)
+        .unwrap_or_else(|| panic!("no check `{name}` in {checks:?}"))
+}
+
+/// Asserts that the check called `name` passed, showing its value, reference and note.
+pub fn assert_passed(checks: &[Check], name: &str) {
+    let c = check(checks, name);
+    assert!(
+        c.passed,
+        "{name}: value {} against reference {} (tolerance {}); {}",
+        c.value, c.reference, c.tolerance, c.note
+    );
 }

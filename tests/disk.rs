@@ -1,24 +1,8 @@
 //! Tensile disk (issue 5): a 304 steel quadrant expanding at v_r = v0 r/R, mirrors
 //! on x = 0 and y = 0, quick tier n_r = 50.
 
+use crate::common::{assert_passed, check};
 use crate::verification::run_quick;
-use shatter_validation::Check;
-
-fn check<'a>(checks: &'a [Check], name: &str) -> &'a Check {
-    checks
-        .iter()
-        .find(|c| c.name == name)
-        .unwrap_or_else(|| panic!("no check `{name}` in {checks:?}"))
-}
-
-fn assert_passed(checks: &[Check], name: &str) {
-    let c = check(checks, name);
-    assert!(
-        c.passed,
-        "{name}: value {} against reference {} (tolerance {})",
-        c.value, c.reference, c.tolerance
-    );
-}
 
 /// Mirror symmetry about the diagonal (fragment counts within 3σ Poisson, mean
 /// radial velocity within 3 standard errors), no particle past a mirror, the rim

@@ -2,24 +2,8 @@
 //! damage on; the VISAR trace of the target's free surface against the HEL
 //! precursor, the plateau at the impact speed and the spall pull-back.
 
+use crate::common::{assert_passed, check};
 use crate::verification::run_quick;
-use shatter_validation::Check;
-
-fn check<'a>(checks: &'a [Check], name: &str) -> &'a Check {
-    checks
-        .iter()
-        .find(|c| c.name == name)
-        .unwrap_or_else(|| panic!("no check `{name}` in {checks:?}"))
-}
-
-fn assert_passed(checks: &[Check], name: &str) {
-    let c = check(checks, name);
-    assert!(
-        c.passed,
-        "{name}: value {} against reference {} (tolerance {})",
-        c.value, c.reference, c.tolerance
-    );
-}
 
 /// Precursor amplitude 2 u_HEL within 10 %, plateau at the impact speed within 3 %,
 /// energy within 1 %; summary.json carries impact_velocity and the spall strength

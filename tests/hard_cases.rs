@@ -5,6 +5,7 @@
 //! Tolerances were fixed before the runs; a gate that fails for a solver reason is
 //! kept, ignored, with what it measured.
 
+use crate::common::{assert_passed, check};
 use crate::common::{case_file, scratch};
 use shatter::analysis::check_run;
 use shatter::runner::{RunOptions, run_case};
@@ -23,22 +24,6 @@ fn run(case: &str, tag: &str, overrides: &[&str]) -> (PathBuf, Vec<Check>) {
     run_case(&loaded, &dir, &RunOptions::default()).expect("run writes its record");
     let checks = check_run(&dir).expect("record can be checked");
     (dir, checks)
-}
-
-fn check<'a>(checks: &'a [Check], name: &str) -> &'a Check {
-    checks
-        .iter()
-        .find(|c| c.name == name)
-        .unwrap_or_else(|| panic!("no check `{name}` in {checks:?}"))
-}
-
-fn assert_passed(checks: &[Check], name: &str) {
-    let c = check(checks, name);
-    assert!(
-        c.passed,
-        "{name}: value {} against reference {} (tolerance {}); {}",
-        c.value, c.reference, c.tolerance, c.note
-    );
 }
 
 fn assert_all_passed(checks: &[Check]) {

@@ -2,6 +2,7 @@
 //! the shipped case file at its quick tier and asserts the reference with the
 //! tolerance the issue states.
 
+use crate::common::{assert_passed, check};
 use crate::common::{case_file, scratch};
 use shatter::analysis::check_run;
 use shatter::runner::{RunOptions, run_case};
@@ -20,22 +21,6 @@ pub fn run_quick(case: &str, tag: &str, overrides: &[&str]) -> (PathBuf, Vec<Che
     assert!(outcome.failure.is_none(), "{case}: {:?}", outcome.failure);
     let checks = check_run(&dir).expect("record can be checked");
     (dir, checks)
-}
-
-fn check<'a>(checks: &'a [Check], name: &str) -> &'a Check {
-    checks
-        .iter()
-        .find(|c| c.name == name)
-        .unwrap_or_else(|| panic!("no check `{name}` in {checks:?}"))
-}
-
-fn assert_passed(checks: &[Check], name: &str) {
-    let c = check(checks, name);
-    assert!(
-        c.passed,
-        "{name}: value {} against reference {} (tolerance {})",
-        c.value, c.reference, c.tolerance
-    );
 }
 
 /// Sod: the L1 density error against the exact Riemann solution falls at an
