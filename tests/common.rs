@@ -1,7 +1,7 @@
 //! Helpers shared by the acceptance tests.
 
 use shatter_validation::Check;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Repository root.
 pub fn root() -> PathBuf {
