@@ -137,9 +137,10 @@ mod tests {
 
     #[test]
     fn young_modulus_of_steel() {
-        // K = ρ0 C0² = 7900·4570², G = 77 GPa: E ≈ 196 GPa.
+        // K = ρ0 C0² = 7900·4570² = 165.0 GPa, G = 77 GPa: E = 9KG/(3K + G) = 199.9 GPa
+        // (Poisson's ratio (3K - 2G)/(2(3K + G)) = 0.298, as for a steel).
         let e = young_modulus(7900.0 * 4570.0 * 4570.0, 77e9);
-        assert!((e / 1e9 - 196.0).abs() < 2.0, "{e}");
+        assert!((e / 1e9 - 199.9).abs() < 0.1, "{e}");
     }
 
     #[test]
