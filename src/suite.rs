@@ -102,7 +102,10 @@ pub fn format_table(entries: &[SuiteEntry]) -> (String, usize, usize) {
     for e in entries {
         if let Some(err) = &e.error {
             out.push_str(&format!("{:<20} {:<44} {}\n", e.case, "run", err));
-            failed += 1;
+            // A stopped run also fails its `run.reached_end_time` check: count it once.
+            if e.checks.is_empty() {
+                failed += 1;
+            }
         }
         for c in &e.checks {
             out.push_str(&format!(
