@@ -173,12 +173,8 @@ fn main() -> ExitCode {
             steps,
         }) => {
             let path = resolve_case_path(&case);
-            let loaded = match load_case(&path, tier.as_deref(), &set) {
-                Ok(c) => c,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+            let Some(loaded) = load_or_report(&path, tier.as_deref(), &set) else {
+                return ExitCode::from(2);
             };
             let result = match loaded.spec.case.dimension {
                 1 => bench_case::<1>(&loaded, steps),
@@ -267,12 +263,8 @@ fn main() -> ExitCode {
             resume,
         }) => {
             let path = resolve_case_path(&case);
-            let loaded = match load_case(&path, tier.as_deref(), &set) {
-                Ok(c) => c,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+            let Some(loaded) = load_or_report(&path, tier.as_deref(), &set) else {
+                return ExitCode::from(2);
             };
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&loaded.spec.case.name));
             let outcome = match run_case(
@@ -331,6 +323,17 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+/// The case, or `None` after printing its one-line error (bad input exits 2).
+fn load_or_report(
+    path: &std::path::Path,
+    tier: Option<&str>,
+    set: &[String],
+) -> Option<shatter_cases::LoadedCase> {
+    load_case(path, tier, set)
+        .map_err(|e| eprintln!("error: {e}"))
+        .ok()
 }
 
 fn quick_suite() -> ExitCode {

@@ -1144,16 +1144,7 @@ fn histories(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
             );
         }
     }
-    let base_cols = [
-        "time",
-        "kinetic",
-        "internal",
-        "boundary_work",
-        "total",
-        "energy_error",
-        "dt",
-        "min_pair_distance",
-    ];
+    let base_cols = shatter_validation::record::HISTORY_COLUMNS;
     let probes: Vec<(String, &[f64])> = h
         .columns
         .iter()

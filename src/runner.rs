@@ -174,19 +174,10 @@ fn run_dim<const D: usize>(
     snapshot_times.dedup();
     let history_dt = spec.time.history_interval.unwrap_or(t_end / 200.0);
 
-    let mut history_columns: Vec<String> = [
-        "time",
-        "kinetic",
-        "internal",
-        "boundary_work",
-        "total",
-        "energy_error",
-        "dt",
-        "min_pair_distance",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let mut history_columns: Vec<String> = shatter_validation::record::HISTORY_COLUMNS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     for p in &probes {
         for c in ["vx", "vy", "vz"].iter().take(D) {
             history_columns.push(format!("{}_{c}", p.name));

@@ -36,7 +36,25 @@ struct Record<'a> {
     summary: RunSummary,
 }
 
-impl Record<'_> {
+impl<'a> Record<'a> {
+    fn open(dir: &'a Path) -> Result<Self, RecordError> {
+        Ok(Record {
+            dir,
+            summary: read_summary(dir)?,
+        })
+    }
+
+    /// The fragment table of the run's last snapshot.
+    fn fragments(&self) -> Result<Snapshot, AcceptanceError> {
+        let file = self
+            .summary
+            .extra
+            .get("fragments")
+            .and_then(Value::as_str)
+            .ok_or_else(|| self.missing("a fragments file in the summary"))?;
+        Ok(read_time_series_csv(self.dir.join(file))?)
+    }
+
     fn missing(&self, what: impl Into<String>) -> AcceptanceError {
         AcceptanceError::Missing {
             run: self.dir.display().to_string(),
@@ -107,10 +125,7 @@ fn num(v: &Value, key: &str) -> Option<f64> {
 /// The checks of the run recorded in `run_dir`, by the reference its case names.
 /// A case with no `[validation]` table has no checks.
 pub fn analyse(run_dir: &Path) -> Result<Vec<Check>, AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let Ok(validation) = rec.spec("/validation").cloned() else {
         return Ok(Vec::new());
     };
@@ -155,10 +170,7 @@ pub fn analyse(run_dir: &Path) -> Result<Vec<Check>, AcceptanceError> {
 
 /// Sod: L1 density error against the exact Riemann solution (Toro 2009, ch. 4).
 pub fn sod_l1_error(run_dir: &Path) -> Result<f64, AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let validation = rec.spec("/validation")?.clone();
     sod_error(&rec, &validation)
 }
@@ -261,10 +273,7 @@ fn piston(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceErro
 
 /// The plate's tip period (s) in a run and the thin-plate period it is compared with.
 pub fn plate_periods(run_dir: &Path) -> Result<(f64, f64), AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let validation = rec.spec("/validation")?.clone();
     plate_period_pair(&rec, &validation)
 }
@@ -390,23 +399,13 @@ pub struct RodFragments {
 /// Fragments of the last snapshot of a tensile-rod run, with the Grady-Kipp reference
 /// from the run's own material (c_l at ρ0), Weibull k, m and strain rate 2 v0/L.
 pub fn rod_fragments(run_dir: &Path) -> Result<RodFragments, AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let validation = rec.spec("/validation")?.clone();
     rod_fragment_stats(&rec, &validation)
 }
 
 fn rod_fragment_stats(rec: &Record, validation: &Value) -> Result<RodFragments, AcceptanceError> {
-    let file = rec
-        .summary
-        .extra
-        .get("fragments")
-        .and_then(Value::as_str)
-        .ok_or_else(|| rec.missing("a fragments file in the summary"))?
-        .to_string();
-    let table = read_time_series_csv(rec.dir.join(file))?;
+    let table = rec.fragments()?;
     let masses = rec.column(&table, "mass")?.to_vec();
     let xmin = rec.column(&table, "xmin")?.to_vec();
     let xmax = rec.column(&table, "xmax")?.to_vec();
@@ -446,10 +445,7 @@ fn rod_fragment_stats(rec: &Record, validation: &Value) -> Result<RodFragments, 
 /// flaws-per-node histogram against random assignment stopped at full coverage, and
 /// the total against the coupon-collector expectation N·H_N.
 pub fn flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64, f64), AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let table = read_time_series_csv(run_dir.join("flaws.csv"))?;
     let node = rec.column(&table, "node")?;
     let thresholds = rec.column(&table, "threshold")?;
@@ -512,10 +508,7 @@ pub fn sod_reference_profile(
     run_dir: &Path,
     xs: &[f64],
 ) -> Result<(f64, Vec<GasState>), AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let validation = rec.spec("/validation")?.clone();
     let gamma = rec
         .material_of_body(0)?
@@ -551,10 +544,7 @@ pub fn sod_reference_profile(
 pub fn piston_reference(
     run_dir: &Path,
 ) -> Result<(f64, crate::piston::PistonSolution), AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let validation = rec.spec("/validation")?.clone();
     let problem = piston_problem(&rec, &validation)?;
     let solution = problem
@@ -621,10 +611,7 @@ pub struct FlyerPlate {
 
 /// The flyer-plate references and measurements of the run in `run_dir`.
 pub fn flyer_plate_analysis(run_dir: &Path) -> Result<FlyerPlate, AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let validation = rec.spec("/validation")?.clone();
     flyer_analysis(&rec, &validation)
 }
@@ -795,23 +782,13 @@ pub struct DiskFragments {
 
 /// Fragments and octant statistics of the tensile-disk run in `run_dir`.
 pub fn disk_fragments(run_dir: &Path) -> Result<DiskFragments, AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let validation = rec.spec("/validation")?.clone();
     disk_stats(&rec, &validation)
 }
 
 fn disk_stats(rec: &Record, validation: &Value) -> Result<DiskFragments, AcceptanceError> {
-    let file = rec
-        .summary
-        .extra
-        .get("fragments")
-        .and_then(Value::as_str)
-        .ok_or_else(|| rec.missing("a fragments file in the summary"))?
-        .to_string();
-    let table = read_time_series_csv(rec.dir.join(file))?;
+    let table = rec.fragments()?;
     let masses = rec.column(&table, "mass")?.to_vec();
     let (fx, fy) = (rec.column(&table, "x")?, rec.column(&table, "y")?);
     let spacing = rec
@@ -987,10 +964,7 @@ pub struct NohAnalysis {
 
 /// The Noh analysis of the run in `run_dir`.
 pub fn noh_analysis(run_dir: &Path) -> Result<NohAnalysis, AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     let validation = rec.spec("/validation")?.clone();
     noh_stats(&rec, &validation)
 }
@@ -1134,10 +1108,7 @@ pub fn nearest_neighbour_distances(x: &[f64], y: &[f64], reach: f64) -> Vec<f64>
 
 /// The clumping record of the run in `run_dir`.
 pub fn clumping_analysis(run_dir: &Path) -> Result<Clumping, AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     clumping_stats(&rec)
 }
 
@@ -1216,10 +1187,7 @@ pub fn robustness_checks(
     run_dir: &Path,
     energy_tolerance: f64,
 ) -> Result<Vec<Check>, AcceptanceError> {
-    let rec = Record {
-        dir: run_dir,
-        summary: read_summary(run_dir)?,
-    };
+    let rec = Record::open(run_dir)?;
     robustness_of(&rec, energy_tolerance)
 }
 

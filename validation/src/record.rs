@@ -41,6 +41,19 @@ pub enum RecordError {
     },
 }
 
+/// The first columns of every run's `history.csv`, in order (probe velocities follow
+/// as `<probe>_vx`, `<probe>_vy`).
+pub const HISTORY_COLUMNS: [&str; 8] = [
+    "time",
+    "kinetic",
+    "internal",
+    "boundary_work",
+    "total",
+    "energy_error",
+    "dt",
+    "min_pair_distance",
+];
+
 /// One entry of the summary's snapshot list.
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 pub struct SnapshotRef {
