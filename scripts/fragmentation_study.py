@@ -46,7 +46,8 @@ RUNGS = ["100x25", "200x50"]
 OPTIONS = {}
 for thick_name, thick in [("spacing", None), ("fixed", "0.005")]:
     for coupling in ["none", "pair_max"]:
-        for radius_name, radius in [("extent", "kernel_extent"), ("h", "smoothing_length")]:
+        for radius_name, radius in [("extent", "kernel_extent"), ("h", "smoothing_length"),
+                                    ("flaws", "active_flaw_spacing")]:
             sets = [f"damage.growth_radius={radius}"]
             if coupling != "none":
                 sets.append(f"damage.coupling={coupling}")

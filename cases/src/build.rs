@@ -438,12 +438,17 @@ fn damage_options(spec: &CaseSpec) -> solver::damage::DamageOptions {
         growth_radius: match d.growth_radius {
             GrowthRadiusName::KernelExtent => solver::damage::GrowthRadius::KernelExtent,
             GrowthRadiusName::SmoothingLength => solver::damage::GrowthRadius::SmoothingLength,
+            GrowthRadiusName::ActiveFlawSpacing => solver::damage::GrowthRadius::ActiveFlawSpacing,
         },
         crack_speed_fraction: d.crack_speed_fraction,
         coupling: match d.coupling {
             CouplingName::None => solver::damage::DamageCoupling::None,
             CouplingName::PairMax => solver::damage::DamageCoupling::PairMax,
         },
+        weibull: Some(solver::flaws::Weibull {
+            k: d.weibull_k,
+            m: d.weibull_m,
+        }),
     }
 }
 

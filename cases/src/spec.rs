@@ -573,6 +573,9 @@ pub enum GrowthRadiusName {
     /// R_s = h (miluphcuda); the default (docs/fragmentation-study.md).
     #[default]
     SmoothingLength,
+    /// R_s = (3 / (4π k ε^m))^(1/3), the half-spacing of the material's flaws active
+    /// at the node's strain: independent of the node size.
+    ActiveFlawSpacing,
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]

@@ -20,6 +20,16 @@ pub enum GrowthRadius {
     /// shatter's default: of the two, the tensile rod's fragment count changes less
     /// between its 100x25 and 200x50 rungs with it (docs/fragmentation-study.md).
     SmoothingLength,
+    /// The half-spacing of the material's active flaws, R_s = (3 / (4π k ε^m))^(1/3),
+    /// with ε the node's local strain and k, m the material's Weibull law per unit
+    /// volume ([`DamageOptions::weibull`]): the radius of the sphere that each flaw
+    /// active at ε owns. It does not depend on the node size, so the time a crack
+    /// takes to cross it, R_s/c_g, is a property of the material and the strain, as
+    /// in Grady & Kipp's continuum (1980), not of the lattice. The rate is
+    /// d(D^(1/3))/dt = c_g/R_s = c_g (4π k ε^m / 3)^(1/3) once the node's own weakest
+    /// flaw has activated (nucleation stays node-local and random), capped as the
+    /// other radii by (n_act/n_tot)^(1/3).
+    ActiveFlawSpacing,
 }
 
 /// The local strain compared with the flaw thresholds.
@@ -55,6 +65,9 @@ pub struct DamageOptions {
     /// c_g / c_l (0.4: Grady & Kipp).
     pub crack_speed_fraction: f64,
     pub coupling: DamageCoupling,
+    /// The material's Weibull law (k per m³, m), needed by
+    /// [`GrowthRadius::ActiveFlawSpacing`].
+    pub weibull: Option<crate::flaws::Weibull>,
 }
 
 impl Default for DamageOptions {
@@ -64,6 +77,7 @@ impl Default for DamageOptions {
             growth_radius: GrowthRadius::SmoothingLength,
             crack_speed_fraction: 0.4,
             coupling: DamageCoupling::None,
+            weibull: None,
         }
     }
 }
@@ -125,6 +139,35 @@ pub fn grow(
     grown.powi(3).clamp(damage, 1.0)
 }
 
+/// R_s = (3 / (4π k ε^m))^(1/3): the radius of the sphere owned by each flaw of the
+/// Weibull law `w` active at strain `strain` (∞ at zero strain).
+#[inline]
+pub fn active_flaw_radius(w: &crate::flaws::Weibull, strain: f64) -> f64 {
+    let density = w.k * strain.max(0.0).powf(w.m);
+    if density > 0.0 {
+        (3.0 / (4.0 * std::f64::consts::PI * density)).cbrt()
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Advances a node's damage over `dt` at the rate d(D^(1/3))/dt = `rate` while at
+/// least one of its flaws is active, capped by (n_active/n_total)^(1/3): returns the
+/// new D.
+#[inline]
+pub fn grow_at_rate(damage: f64, n_active: usize, n_total: usize, rate: f64, dt: f64) -> f64 {
+    if n_active == 0 || n_total == 0 || !(rate > 0.0) {
+        return damage;
+    }
+    let cap = (n_active as f64 / n_total as f64).cbrt();
+    let root = damage.cbrt();
+    if root >= cap {
+        return damage;
+    }
+    let grown = (root + dt * rate).min(cap);
+    grown.powi(3).clamp(damage, 1.0)
+}
+
 /// The damage state of a scene: flaws per node.
 #[derive(Clone, Debug)]
 pub struct DamageModel {
@@ -154,6 +197,40 @@ mod tests {
             grow(0.5, 1, 4, cg, rs, 1e-7),
             0.5,
             "capped nodes keep their damage"
+        );
+    }
+
+    #[test]
+    fn active_flaw_radius_is_the_sphere_each_active_flaw_owns() {
+        // k = 8.8e10 m^-3, m = 2.63 at ε = 5e-3: n = k ε^m = 7.80e4 m^-3 (by hand:
+        // ln n = ln 8.8e10 + 2.63 ln 5e-3 = 25.2007 - 13.9344 = 11.2663), and
+        // (4π/3) R³ n = 1 gives R = 14.6 mm.
+        let w = crate::flaws::Weibull { k: 8.8e10, m: 2.63 };
+        let n = 11.2663f64.exp();
+        let r = active_flaw_radius(&w, 5e-3);
+        assert!(
+            (4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * n - 1.0).abs() < 1e-3,
+            "{r}"
+        );
+        assert!((r - 0.01459).abs() < 1e-4, "{r}");
+        // Ten times the strain: m/3 decades smaller.
+        let r10 = active_flaw_radius(&w, 5e-2);
+        assert!((r / r10 - 10f64.powf(2.63 / 3.0)).abs() < 1e-9);
+        assert_eq!(active_flaw_radius(&w, 0.0), f64::INFINITY);
+        assert_eq!(active_flaw_radius(&w, -1.0), f64::INFINITY);
+        // The rate form: D^(1/3) grows by rate·dt, no faster than the cap, never back.
+        let d = grow_at_rate(0.0, 1, 1, 1e5, 1e-6);
+        assert!((d.cbrt() - 0.1).abs() < 1e-12, "{d}");
+        assert_eq!(
+            grow_at_rate(0.0, 0, 1, 1e5, 1.0),
+            0.0,
+            "no active flaw, no growth"
+        );
+        assert_eq!(grow_at_rate(0.2, 1, 1, 1e5, 1.0), 1.0);
+        assert_eq!(
+            grow_at_rate(0.5, 1, 8, 1e5, 1.0),
+            0.5,
+            "capped at (1/8)^(1/3)³"
         );
     }
 

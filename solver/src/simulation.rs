@@ -1049,18 +1049,22 @@ fn grown_damage<const D: usize>(
     let thresholds = flaws.of(id as usize);
     let n_active = crate::damage::active_flaws(thresholds, strain);
     let c_l = ((bulk + 4.0 / 3.0 * g) / rho).sqrt();
+    let crack_speed = options.crack_speed_fraction * c_l;
     let radius = match options.growth_radius {
         crate::damage::GrowthRadius::KernelExtent => extent * h,
         crate::damage::GrowthRadius::SmoothingLength => h,
+        crate::damage::GrowthRadius::ActiveFlawSpacing => {
+            let w = options
+                .weibull
+                .as_ref()
+                .expect("the scene builder gives the Weibull law with active_flaw_spacing");
+            // The density k ε^m counts every active flaw: the rate is c_g/R_s, not
+            // n_act c_g/R_s.
+            let rate = crack_speed / crate::damage::active_flaw_radius(w, strain);
+            return crate::damage::grow_at_rate(d, n_active, thresholds.len(), rate, dt);
+        }
     };
-    crate::damage::grow(
-        d,
-        n_active,
-        thresholds.len(),
-        options.crack_speed_fraction * c_l,
-        radius,
-        dt,
-    )
+    crate::damage::grow(d, n_active, thresholds.len(), crack_speed, radius, dt)
 }
 
 /// Particles per work item of the integrator's passes and scans. Small enough that
