@@ -45,43 +45,141 @@ pub fn rungs(path: &Path, tier: &str) -> Result<Vec<Rung>, CaseError> {
             .collect(),
         None => vec![None],
     };
+    let seeds: Vec<Option<(String, u64)>> = match &ladder.seeds {
+        Some(s) => {
+            let list = if tier == "quick" { &s.quick } else { &s.full };
+            if list.is_empty() {
+                return Err(CaseError::new(
+                    path,
+                    &format!("ladder.seeds.{tier}"),
+                    "give at least one seed",
+                ));
+            }
+            list.iter().map(|&v| Some((s.key.clone(), v))).collect()
+        }
+        None => vec![None],
+    };
     let mut out = Vec::new();
     for extra in &sweep {
         for rung in values {
-            if rung.len() != ladder.keys.len() {
-                return Err(CaseError::new(
-                    path,
-                    "ladder",
-                    format!(
-                        "each rung needs {} values, one per key {:?}",
-                        ladder.keys.len(),
-                        ladder.keys
-                    ),
-                ));
+            for seed in &seeds {
+                if rung.len() != ladder.keys.len() {
+                    return Err(CaseError::new(
+                        path,
+                        "ladder",
+                        format!(
+                            "each rung needs {} values, one per key {:?}",
+                            ladder.keys.len(),
+                            ladder.keys
+                        ),
+                    ));
+                }
+                let mut overrides: Vec<String> = ladder
+                    .keys
+                    .iter()
+                    .zip(rung)
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect();
+                let mut label = vec![
+                    rung.iter()
+                        .map(|v| v.to_string())
+                        .collect::<Vec<_>>()
+                        .join("x"),
+                ];
+                if let Some((k, v)) = extra {
+                    overrides.push(format!("{k}={v}"));
+                    label.push(format!("{}={v}", k.rsplit('.').next().unwrap_or(k)));
+                }
+                if let Some((k, v)) = seed {
+                    overrides.push(format!("{k}={v}"));
+                    label.push(format!("{SEED_LABEL}{v}"));
+                }
+                out.push(Rung {
+                    label: label.join("_"),
+                    overrides,
+                });
             }
-            let mut overrides: Vec<String> = ladder
-                .keys
-                .iter()
-                .zip(rung)
-                .map(|(k, v)| format!("{k}={v}"))
-                .collect();
-            let mut label = vec![
-                rung.iter()
-                    .map(|v| v.to_string())
-                    .collect::<Vec<_>>()
-                    .join("x"),
-            ];
-            if let Some((k, v)) = extra {
-                overrides.push(format!("{k}={v}"));
-                label.push(format!("{}={v}", k.rsplit('.').next().unwrap_or(k)));
-            }
-            out.push(Rung {
-                label: label.join("_"),
-                overrides,
-            });
         }
     }
     Ok(out)
+}
+
+/// How a rung's label names its seed: `100x25_v0=10_seed=2`.
+pub const SEED_LABEL: &str = "seed=";
+
+/// A label without its seed: the rung and sweep value its seeds share.
+pub fn without_seed(label: &str) -> &str {
+    match label.rfind(&format!("_{SEED_LABEL}")) {
+        Some(k) => &label[..k],
+        None => label,
+    }
+}
+
+/// The mean and standard error (s/√n, NaN for one value) of `xs`.
+pub fn mean_and_standard_error(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len() as f64;
+    if xs.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = xs.iter().sum::<f64>() / n;
+    if xs.len() < 2 {
+        return (mean, f64::NAN);
+    }
+    let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
+/// One figure of one rung over its seeds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeedStatistic {
+    /// The rung's label without the seed.
+    pub rung: String,
+    pub figure: String,
+    pub seeds: usize,
+    pub mean: f64,
+    pub standard_error: f64,
+}
+
+/// Per rung (label without seed, in ladder order) and figure, the mean and standard
+/// error over the rung's seeds.
+pub fn seed_statistics(rows: &[LadderRow]) -> Vec<SeedStatistic> {
+    let mut rungs: Vec<&str> = Vec::new();
+    for r in rows {
+        let k = without_seed(&r.rung.label);
+        if !rungs.contains(&k) {
+            rungs.push(k);
+        }
+    }
+    let mut out = Vec::new();
+    for rung in rungs {
+        let group: Vec<&LadderRow> = rows
+            .iter()
+            .filter(|r| without_seed(&r.rung.label) == rung && r.error.is_none())
+            .collect();
+        let mut names: Vec<&str> = Vec::new();
+        for r in &group {
+            for (f, _) in &r.figures {
+                if !names.contains(&f.as_str()) {
+                    names.push(f);
+                }
+            }
+        }
+        for name in names {
+            let xs: Vec<f64> = group
+                .iter()
+                .filter_map(|r| r.figures.iter().find(|(f, _)| f == name).map(|(_, v)| *v))
+                .collect();
+            let (mean, standard_error) = mean_and_standard_error(&xs);
+            out.push(SeedStatistic {
+                rung: rung.to_string(),
+                figure: name.to_string(),
+                seeds: xs.len(),
+                mean,
+                standard_error,
+            });
+        }
+    }
+    out
 }
 
 /// One row of a ladder table.
@@ -140,6 +238,13 @@ pub fn run_ladder(
         let mut figures = Vec::new();
         if let Ok(f) = shatter_validation::acceptance::rod_fragments(&dir) {
             figures.push(("breaks".into(), f.breaks as f64));
+            figures.push(("pieces".into(), f.pieces as f64));
+            figures.push(("length_over_pieces".into(), f.length_over_pieces));
+            figures.push((
+                "length_over_pieces_ratio".into(),
+                f.length_over_pieces / f.expected_size,
+            ));
+            figures.push(("area_size_ratio".into(), f.area_size / f.expected_size));
             figures.push(("expected_breaks".into(), f.expected_breaks));
             figures.push(("mean_fragment_length".into(), f.mean_length));
             figures.push(("grady_kipp_size".into(), f.expected_size));
@@ -173,11 +278,32 @@ pub fn run_ladder(
         });
     }
     write_table(&rows, &out.join(&name).join("ladder.csv"))?;
+    if rows
+        .iter()
+        .any(|r| r.rung.label != without_seed(&r.rung.label))
+    {
+        write_seed_table(
+            &seed_statistics(&rows),
+            &out.join(&name).join("ladder_seeds.csv"),
+        )?;
+    }
     Ok(rows)
 }
 
+/// Writes the seed statistics as CSV (rung, figure, seeds, mean, standard_error).
+pub fn write_seed_table(stats: &[SeedStatistic], path: &Path) -> Result<(), WriteError> {
+    let mut text = String::from("rung,figure,seeds,mean,standard_error\n");
+    for s in stats {
+        text.push_str(&format!(
+            "{},{},{},{:e},{:e}\n",
+            s.rung, s.figure, s.seeds, s.mean, s.standard_error
+        ));
+    }
+    crate::io::write_atomic(path, text.as_bytes())
+}
+
 /// Figures that count things: UInt64 columns in the Parquet table, integers in the CSV.
-const COUNT_FIGURES: [&str; 2] = ["breaks", "flaws"];
+const COUNT_FIGURES: [&str; 3] = ["breaks", "pieces", "flaws"];
 
 /// The ladder as a typed table: rung (string); particles, steps, threads (u64);
 /// wall_seconds, particle_steps_per_second, per_core (f64); then every figure and check
@@ -321,6 +447,45 @@ mod tests {
             figures: figures.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
             error: None,
         }
+    }
+
+    /// Seeds of one rung are grouped under the rung's label without the seed: mean and
+    /// standard error by hand (3, 2, 2: mean 7/3, s² = 1/3, se = √(1/9) = 1/3), a lone
+    /// seed has no standard error, and a failed run does not count.
+    #[test]
+    fn seed_statistics_group_the_seeds_of_each_rung() {
+        assert_eq!(without_seed("100x25_v0=10_seed=2"), "100x25_v0=10");
+        assert_eq!(without_seed("100x25_v0=10"), "100x25_v0=10");
+        let mut failed = row("200x50_v0=10_seed=2", 1, &[("pieces", 9.0)], Vec::new());
+        failed.error = Some("stopped".into());
+        let rows = [
+            row("100x25_v0=10_seed=1", 1, &[("pieces", 3.0)], Vec::new()),
+            row("100x25_v0=10_seed=2", 1, &[("pieces", 2.0)], Vec::new()),
+            row("100x25_v0=10_seed=3", 1, &[("pieces", 2.0)], Vec::new()),
+            row("200x50_v0=10_seed=1", 1, &[("pieces", 2.0)], Vec::new()),
+            failed,
+        ];
+        let stats = seed_statistics(&rows);
+        assert_eq!(stats.len(), 2);
+        assert_eq!(stats[0].rung, "100x25_v0=10");
+        assert_eq!(stats[0].seeds, 3);
+        assert!((stats[0].mean - 7.0 / 3.0).abs() < 1e-15);
+        assert!((stats[0].standard_error - 1.0 / 3.0).abs() < 1e-15);
+        assert_eq!((stats[1].seeds, stats[1].mean), (1, 2.0));
+        assert!(stats[1].standard_error.is_nan());
+    }
+
+    /// The rod's quick ladder: two rungs, two speeds, three seeds, each seed a
+    /// `damage.seed` override and a `_seed=N` label.
+    #[test]
+    fn rungs_run_every_seed_of_every_rung_and_speed() {
+        let path = shatter_cases::default_case_dir().join("tensile_rod.toml");
+        let quick = rungs(&path, "quick").unwrap();
+        assert_eq!(quick.len(), 2 * 2 * 3);
+        let first = &quick[0];
+        assert!(first.label.ends_with("_seed=1"), "{}", first.label);
+        assert!(first.overrides.contains(&"damage.seed=1".to_string()), "{:?}", first.overrides);
+        assert_eq!(rungs(&path, "full").unwrap().len(), 3 * 2 * 5);
     }
 
     /// A rung with the rod's fragment figures and one without: the CSV keeps its text

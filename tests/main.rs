@@ -9,6 +9,7 @@ mod damage;
 mod disk;
 mod faults;
 mod flyer;
+mod fragmentation;
 mod fuzz;
 mod hard_cases;
 mod ladder;

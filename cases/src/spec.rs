@@ -502,6 +502,20 @@ pub struct LadderSpec {
     /// A second parameter every rung is run at (e.g. the rod's two speeds).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSpec>,
+    /// Seeds every rung (and sweep value) is run with, for statistics over the
+    /// random flaws: the figure of a rung is then the mean over its seeds with the
+    /// standard error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<SeedsSpec>,
+}
+
+/// The seeds of a ladder, per tier, set through `key` (e.g. `damage.seed`).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SeedsSpec {
+    pub key: String,
+    pub quick: Vec<u64>,
+    pub full: Vec<u64>,
 }
 
 /// Values of one key that a ladder repeats each rung for.

@@ -461,6 +461,15 @@ fn spinning(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceEr
 pub struct RodFragments {
     /// Fragments holding ≥ 1 % of the rod's mass, minus one.
     pub breaks: usize,
+    /// Number of fragments holding ≥ 1 % of the rod's mass.
+    pub pieces: usize,
+    /// The rod's length over that number (m): the mean fragment length of a rod that
+    /// breaks across its height only.
+    pub length_over_pieces: f64,
+    /// √(L_rod H / n) (m): the side of a square fragment when the rod's area is shared
+    /// among its n fragments, the size to compare with Grady-Kipp's (isotropic) L
+    /// where L is below the rod's height H and the rod breaks along its length too.
+    pub area_size: f64,
     /// Mean axial extent (m) of those fragments.
     pub mean_length: f64,
     /// Grady-Kipp expected fragment size L(ε̇) (m).
@@ -508,6 +517,10 @@ fn rod_fragment_stats(rec: &Record, validation: &Value) -> Result<RodFragments, 
     let expected_size = crate::grady_kipp::grady_kipp_fragment_size(c_l, k, wm, rate);
     Ok(RodFragments {
         breaks: big.len().saturating_sub(1),
+        pieces: big.len(),
+        length_over_pieces: rod_length / big.len().max(1) as f64,
+        area_size: (rod_length * rec.spec_f64("/resolution/height")? / big.len().max(1) as f64)
+            .sqrt(),
         mean_length,
         expected_size,
         expected_breaks: crate::grady_kipp::expected_breaks(rod_length, expected_size),
@@ -587,6 +600,12 @@ fn tensile_rod(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptanc
             0.5,
         )
         .with_note("mean axial extent (m) against the Grady-Kipp size"),
+        Check::report("rod.length_over_pieces", f.length_over_pieces, f.expected_size).with_note(
+            "rod length over the fragments ≥ 1 % of its mass (m), against the Grady-Kipp size: one seed, so a figure; the gate on its mean over seeds and rungs is in tests/fragmentation.rs",
+        ),
+        Check::report("rod.area_size", f.area_size, f.expected_size).with_note(
+            "√(rod area / fragments ≥ 1 % of its mass) (m), against the Grady-Kipp size: the fragment size of a rod that also breaks along its length (where L_GK is below its height); a figure",
+        ),
     ];
     if rec.spec("/damage/seeding")?.as_str() == Some("node_local") {
         let (p, total, expected) = node_local_flaw_statistics(rec.dir)?;
