@@ -454,6 +454,23 @@ fn flaw_thickness_in_axisymmetric_geometry() {
 }
 
 #[test]
+fn flaws_on_a_material_without_strength() {
+    // The flaws are compared with σ_t/E: a gas has no Young's modulus.
+    let msg = refuse(
+        "flaws_on_a_fluid",
+        &case_file("sod"),
+        &[
+            "--set",
+            "physics.packages=[\"hydro\", \"tensile_damage\"]",
+            "--set",
+            "damage={weibull_k = 1e10, weibull_m = 2.0}",
+        ],
+        Names::Key("damage.materials"),
+    );
+    assert!(msg.contains("Young's modulus"), "says why: {msg}");
+}
+
+#[test]
 fn unknown_damage_coupling() {
     let msg = refuse(
         "unknown_damage_coupling",

@@ -478,6 +478,25 @@ pub fn validate(
             if d.flaws_per_node == 0 {
                 return err("damage.flaws_per_node", "must be at least 1".into());
             }
+            // The flaws are compared with σ_t/E: a material with no shear modulus (a
+            // fluid) has no Young's modulus, and its flaws would never activate.
+            if damage_on {
+                for body in &spec.bodies {
+                    let flawed = d.materials.is_empty() || d.materials.contains(&body.material);
+                    let fluid = materials
+                        .get(&body.material)
+                        .is_some_and(|m| matches!(m.strength, StrengthSpec::None));
+                    if flawed && fluid {
+                        return err(
+                            "damage.materials",
+                            format!(
+                                "would put flaws on `{}` (body `{}`), which has no strength and so no Young's modulus; list the solid materials that carry flaws",
+                                body.material, body.name
+                            ),
+                        );
+                    }
+                }
+            }
             for m in &d.materials {
                 if !spec.bodies.iter().any(|b| &b.material == m) {
                     let used: Vec<String> = spec
