@@ -2134,6 +2134,7 @@ mod tests {
                 tolerance: 0.05,
                 passed: false,
                 note: String::new(),
+                reason: String::new(),
             }],
             error: None,
             damaged: None,

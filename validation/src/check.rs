@@ -32,7 +32,8 @@ impl CheckKind {
 
 /// One named acceptance check. A NaN value (a metric that could not be computed)
 /// always fails. JSON has no NaN: serde_json writes it as `null`, and `null` reads
-/// back as NaN. A record written without `kind` reads its checks as gates.
+/// back as NaN. A record written without `kind` reads its checks as gates, one
+/// without `reason` with an empty reason.
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 pub struct Check {
     /// What is checked.
@@ -54,6 +55,11 @@ pub struct Check {
     /// Free-form remark (source of the reference, units, ...).
     #[serde(default)]
     pub note: String,
+    /// One line on why the tolerance is what it is: the experiment's scatter and its
+    /// source, the measured discretisation error and order, or the analytic property
+    /// it bounds. Every gate carries one; a bound may, a report has none.
+    #[serde(default)]
+    pub reason: String,
 }
 
 fn nullable_f64<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
@@ -76,6 +82,7 @@ impl Check {
             tolerance,
             passed,
             note: String::new(),
+            reason: String::new(),
         }
     }
 
@@ -129,6 +136,12 @@ impl Check {
     /// The same check with `note` set.
     pub fn with_note(mut self, note: impl Into<String>) -> Self {
         self.note = note.into();
+        self
+    }
+
+    /// The same check with `reason` set: why its tolerance is what it is.
+    pub fn with_reason(mut self, reason: impl Into<String>) -> Self {
+        self.reason = reason.into();
         self
     }
 }
@@ -271,7 +284,13 @@ mod tests {
         )
         .unwrap();
         assert_eq!(bare.note, "");
+        assert_eq!(bare.reason, "");
         assert_eq!(bare.kind, CheckKind::Gate);
+        let g = Check::within_relative("period", 0.25, 0.254, 0.05)
+            .with_reason("ladder's Richardson limit +3.2 %");
+        let json = serde_json::to_string(&g).unwrap();
+        assert!(json.contains("\"reason\":\"ladder's Richardson limit +3.2 %\""));
+        assert_eq!(serde_json::from_str::<Check>(&json).unwrap(), g);
         let b = Check::at_most("x", 1.0, 2.0).bound();
         assert!(
             serde_json::to_string(&b)
