@@ -192,7 +192,8 @@ pub fn analyse(run_dir: &Path) -> Result<Vec<Check>, AcceptanceError> {
         checks.push(
             Check::at_most("energy.relative_error", err.abs(), tol)
                 .bound()
-                .with_note("|E(t) - E(0) - W_boundary| / E_scale"),
+                .with_note("|E(t) - E(0) - W_boundary| / E_scale")
+                .with_reason("the budget closes exactly in continuous time: the bound caps the time integration's error (level and measured value in the case file)"),
         );
     }
     Ok(checks)
@@ -242,7 +243,8 @@ fn sod(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> 
     let tol = num(validation, "l1_tolerance").unwrap_or(f64::INFINITY);
     Ok(vec![
         Check::at_most("sod.l1_density_error", err, tol)
-            .with_note("mean |ρ - ρ_exact| over the window (kg/m³)"),
+            .with_note("mean |ρ - ρ_exact| over the window (kg/m³)")
+            .with_reason("regression bound on one run: measured 6.7e-3 / 3.5e-3 / 1.8e-3 at nx = 400 / 800 / 1600, order 0.95 (the order is gated in tests/verification.rs)"),
     ])
 }
 
@@ -287,17 +289,20 @@ fn piston(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceErro
     let precursor = front_position(x, v, 0.5 * u1).unwrap_or(f64::NAN);
     let plastic = front_position(x, v, 0.5 * (u1 + u2)).unwrap_or(f64::NAN);
     let tol = num(validation, "front_tolerance").unwrap_or(0.02);
+    let reason = "measured discretisation error at nx = 500 / 1000 / 2000: precursor +1.6 / +0.75 / +0.38 % (order 1.1), plastic shock -0.87 / -0.55 / -0.29 %; the tolerance covers the coarsest rung";
     Ok(vec![
         Check::within_relative("piston.precursor_position", precursor, precursor_ref, tol)
             .with_note(format!(
                 "elastic precursor (m) at t = {t:.3e} s, Rankine-Hugoniot speed {:.1} m/s",
                 solution.precursor_speed
-            )),
+            ))
+            .with_reason(reason),
         Check::within_relative("piston.plastic_shock_position", plastic, plastic_ref, tol)
             .with_note(format!(
                 "plastic shock (m), Rankine-Hugoniot speed {:.1} m/s",
                 solution.plastic_shock_speed
-            )),
+            ))
+            .with_reason(reason),
     ])
 }
 
@@ -351,7 +356,8 @@ fn plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError
             reference,
             num(validation, "period_tolerance").unwrap_or(0.05),
         )
-        .with_note("tip period (s) of one run against thin-plate theory (Gray et al. 2001); the error is O(dx/H)"),
+        .with_note("tip period (s) of one run against thin-plate theory (Gray et al. 2001); the error is O(dx/H)")
+        .with_reason("one run's O(h/H) free-surface error: +13.7 % at 10 across, order ~1 over 7 / 10 / 14 across; the ladder's dx → 0 limit (+3.2 %) is gated at 5 % in tests/verification.rs"),
         Check::at_least(
             "plate.min_pair_distance_over_spacing",
             min_pair / spacing,
@@ -404,7 +410,8 @@ fn cylinder_breathing(rec: &Record, validation: &Value) -> Result<Vec<Check>, Ac
             reference,
             num(validation, "period_tolerance").unwrap_or(0.03),
         )
-        .with_note("surface radial-velocity period (s) against the root of x J0 = (1-2ν)/(1-ν) J1"),
+        .with_note("surface radial-velocity period (s) against the root of x J0 = (1-2ν)/(1-ν) J1")
+        .with_reason("measured discretisation error -0.33 / -0.21 / -0.16 % at 10 / 20 / 40 across; no basis yet for the margin above it"),
         Check::at_least("cylinder.min_radius", min_r, 0.0)
             .bound()
             .with_note("smallest r (m) of any node in any snapshot"),
@@ -450,9 +457,11 @@ fn spinning(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceEr
             worst_norm,
             1e-3,
         )
-        .with_note(format!("over {:.3} rad of rotation", angle)),
+        .with_note(format!("over {:.3} rad of rotation", angle))
+        .with_reason("no measured basis yet for 1e-3: exact rotation keeps |S| (Jaumann rate), measured 2e-10 at the quick tier"),
         Check::at_most("spinning.max_principal_axis_lag", worst_axis, 1e-3)
-            .with_note("radians, principal axis against the body's rotation"),
+            .with_note("radians, principal axis against the body's rotation")
+            .with_reason("no measured basis yet for 1e-3 rad: exact rotation turns the axes with the body, measured 2e-7 rad at the quick tier"),
     ])
 }
 
@@ -579,20 +588,23 @@ fn tensile_rod(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptanc
     let mut checks = vec![
         Check::within_absolute("rod.breaks", f.breaks as f64, f.expected_breaks, 1.0).with_note(
             "fragments ≥ 1 % of the rod's mass, minus one, against L_rod/L_GK - 1: an integer count within one break of Grady-Kipp's mean, so an unbroken rod fails wherever GK expects more than one break",
-        ),
+        )
+        .with_reason("one break, the smallest step of an integer count; no measured scatter of the count yet"),
         Check::within_relative(
             "rod.mean_fragment_length",
             f.mean_length,
             f.expected_size,
             0.5,
         )
-        .with_note("mean axial extent (m) against the Grady-Kipp size"),
+        .with_note("mean axial extent (m) against the Grady-Kipp size")
+        .with_reason("no measured basis yet: Grady-Kipp's size is a mean-field estimate, 50 % is a factor-of-two band"),
     ];
     if rec.spec("/damage/seeding")?.as_str() == Some("node_local") {
         let (p, total, expected) = node_local_flaw_statistics(rec.dir)?;
         checks.extend([
             Check::at_least("weibull.threshold_ks_p", p, 0.01)
-                .with_note("node-local thresholds against the truncated power law (ε/ε_max)^m"),
+                .with_note("node-local thresholds against the truncated power law (ε/ε_max)^m")
+                .with_reason("1 % significance: a correct seeding fails it for one seed in a hundred (the seed is fixed)"),
             Check::report("weibull.total_flaws", total, expected).with_note(
                 "node-local: flaws_per_node per node by construction, so a figure, not a gate",
             ),
@@ -605,9 +617,11 @@ fn tensile_rod(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptanc
             "max |j - kVε_j^m| over sorted thresholds: ε_j is drawn from j, so it holds by construction; a figure, not a gate",
         ),
         Check::at_least("weibull.flaws_per_node_chi2_p", p, 0.01)
-            .with_note("against random assignment stopped at full coverage"),
+            .with_note("against random assignment stopped at full coverage")
+            .with_reason("1 % significance: a correct seeding fails it for one seed in a hundred (the seed is fixed)"),
         Check::within_absolute("weibull.total_flaws", total, coupon, 3.0 * crate::weibull::coupon_collector_std(rec.summary.n_particles as usize))
-            .with_note("against N·H_N, within 3σ = 3πN/√6 (the total is Gumbel-distributed, σ/mean ≈ 1.28/ln N)"),
+            .with_note("against N·H_N, within 3σ = 3πN/√6 (the total is Gumbel-distributed, σ/mean ≈ 1.28/ln N)")
+            .with_reason("three standard deviations of the coupon-collector total"),
     ]);
     Ok(checks)
 }
@@ -871,7 +885,8 @@ fn flyer_plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptanc
         .with_note(format!(
             "time (s) the free surface reaches u_HEL against d_t/c_l, c_l = {:.1} m/s",
             f.c_l
-        )),
+        ))
+        .with_reason("the smeared front arrives O(dx) early: 1-D 4.2 / 2.3 / 1.4 % at nx = 300 / 600 / 1200, the 2-D strip 3.2 % at 600; the case file's tier sets the tolerance for its nx"),
         Check::within_relative(
             "flyer.precursor_velocity",
             f.precursor,
@@ -881,14 +896,16 @@ fn flyer_plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptanc
         .with_note(format!(
             "free-surface velocity (m/s) behind the precursor against 2 u_HEL, σ_HEL = {:.4} GPa",
             f.hel_stress * 1e-9
-        )),
+        ))
+        .with_reason("no measured basis yet: the window reads +11 % at nx = 300 (the plastic wave's foot lifts it), +1 % at 600"),
         Check::within_relative(
             "flyer.plateau_velocity",
             f.plateau,
             f.plateau_reference,
             tol("plateau_tolerance", 0.03),
         )
-        .with_note("free-surface plateau (m/s) against the impact speed (symmetric impact)"),
+        .with_note("free-surface plateau (m/s) against the impact speed (symmetric impact)")
+        .with_reason("no measured basis yet: measured -1.7 % at both quick tiers, no ladder"),
     ];
     let damage_on = rec
         .spec("/physics/packages")?
@@ -1194,7 +1211,8 @@ fn taylor_anvil(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptan
         .with_note(format!(
             "final length (m) against Johnson & Cook (1983) at {} m/s",
             shot.impact_speed
-        )),
+        ))
+        .with_reason("no measured basis yet: the data's scatter is not in the repository (one rod per speed); measured +4.2 / +4.9 % at 130 / 146 m/s (24 across), 190 m/s gated on the ladder's limit (+4.3 %)"),
     );
     let rho0 = rec
         .material_of_body(0)?
@@ -1228,7 +1246,8 @@ fn taylor_anvil(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptan
         .with_note(format!(
             "impact-face diameter (m) against Johnson & Cook (1983) at {} m/s",
             shot.impact_speed
-        )),
+        ))
+        .with_reason("no measured basis yet: the data's scatter is not in the repository; measured +3.0 / +0.5 / -8.3 % at 130 / 146 / 190 m/s (24 across), not yet converging at 190 m/s"),
     );
     Ok(checks)
 }
@@ -1423,7 +1442,8 @@ fn expanding_tube(rec: &Record, validation: &Value) -> Result<Vec<Check>, Accept
                 p.reference_peak,
                 tol,
             )
-            .with_note(note),
+            .with_note(note)
+            .with_reason("no measured basis yet: one record per probe (no shot-to-shot scatter) and the peaks rise with resolution (A, B +27 / +35 % at 24 across)"),
         );
         if let Some(c) = &p.comparison {
             checks.push(
@@ -1461,7 +1481,8 @@ fn expanding_tube(rec: &Record, validation: &Value) -> Result<Vec<Check>, Accept
         Check::at_most("tube.probe_order_mismatches", t.order_mismatches as f64, 0.0).with_note(format!(
             "probe pairs whose peaks are ordered unlike the experiment's (simulated/experiment m/s: {})",
             order.join(", ")
-        )),
+        ))
+        .with_reason("the experiment's order of the peaks, exact"),
     );
     Ok(checks)
 }
@@ -1549,7 +1570,8 @@ fn noh(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> 
         )
         .with_note(format!(
             "mean ρ over r ∈ [{r0}, {r1}] against ρ0((γ+1)/(γ-1))^d (Noh 1987)"
-        )),
+        ))
+        .with_reason("set before any run from standard SPH's noisy plateau near 16 (Frontiere, Raskin & Owen 2017); no measured ladder yet"),
         Check::within_relative(
             "noh.shock_radius",
             a.shock_radius,
@@ -1561,7 +1583,8 @@ fn noh(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> 
             a.time,
             a.shock_radius / a.time,
             a.problem.shock_speed()
-        )),
+        ))
+        .with_reason("one initial spacing at nx = 100, the shock placed to about a smoothing length (Frontiere, Raskin & Owen 2017); no measured ladder yet"),
         Check::report("noh.wall_heating_density_deficit", deficit, 0.0).with_note(format!(
             "1 - ρ/ρ2 of the mean density {:.3} within r = {} (the wall-heating error at the origin, known to standard SPH; 0 would be none)",
             a.wall_density,
