@@ -242,6 +242,7 @@ fn main() -> Result<(), ReportError> {
                     tolerance: 0.2,
                     passed: true,
                     note: String::new(),
+                    reason: String::new(),
                 },
                 CheckRow {
                     case: "plate".into(),
@@ -252,6 +253,7 @@ fn main() -> Result<(), ReportError> {
                     tolerance: 0.05,
                     passed: false,
                     note: String::new(),
+                    reason: String::new(),
                 },
             ],
         )

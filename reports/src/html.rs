@@ -12,6 +12,7 @@
 //!         case: "bar".into(), name: "wave speed (m/s)".into(),
 //!         kind: "gate".into(), value: 5120.3, reference: 5100.0, tolerance: 0.02,
 //!         passed: true, note: "relative tolerance".into(),
+//!         reason: "measured error 0.4 % at 100 nodes, first order".into(),
 //!     }])
 //!     .image("Velocity at t = 20 µs", "bar_velocity.png");
 //! let html = r.to_html();
@@ -51,6 +52,10 @@ pub struct CheckRow {
     /// the tolerance); may be empty.
     #[serde(default)]
     pub note: String,
+    /// Why the tolerance is what it is (a gate's is shown in its own column); may
+    /// be empty.
+    #[serde(default)]
+    pub reason: String,
 }
 
 fn gate() -> String {
@@ -118,6 +123,7 @@ tr.pass td{background:#f0f9f0}
 tr.fail td{background:#fdeeee}
 td.verdict{font-weight:700;text-align:center}
 td.note{font-size:.85rem;color:#333;min-width:24ch}
+td.reason{font-size:.85rem;color:#1b1b1b;min-width:28ch}
 tr.pass td.verdict{color:#1b6e20}
 tr.fail td.verdict{color:#fff;background:#c62828}
 tr.report td{background:#f4f6fa}
@@ -208,7 +214,8 @@ impl Report {
 
     /// Adds a table of checks with pass/fail colouring and a summary line
     /// (count, and the names of failed checks). Numbers get 4 significant
-    /// digits. The page also opens with a summary over all check tables.
+    /// digits. A table with a gate or a row with a reason has a Reason column.
+    /// The page also opens with a summary over all check tables.
     pub fn check_table(&mut self, title: impl Into<String>, rows: &[CheckRow]) -> &mut Self {
         self.blocks.push(Block::Checks {
             title: title.into(),
@@ -241,7 +248,23 @@ impl Report {
             .flatten()
             .collect();
         if !all.is_empty() {
-            h.push_str(&summary_line(&all, "All checks of this report"));
+            h.push_str(&kinds_line(&all));
+            h.push_str(&summary_verdict(&all, "All checks of this report"));
+        }
+
+        // The page's first section (its verdict and check tables, when it opens
+        // with them) comes right under the summary, before the provenance and the
+        // contents, so the first screen shows the checks.
+        let lead = match self.blocks.first() {
+            Some(Block::Section(_)) => self.blocks[1..]
+                .iter()
+                .position(|b| matches!(b, Block::Section(_)))
+                .map_or(self.blocks.len(), |k| k + 1),
+            _ => 0,
+        };
+        let (mut sec, mut fig) = (0, 0);
+        for b in &self.blocks[..lead] {
+            self.render_block(&mut h, b, &mut sec, &mut fig);
         }
 
         if !self.provenance.is_empty() {
@@ -273,93 +296,8 @@ impl Report {
             h.push_str("</ol>\n</nav>\n");
         }
 
-        let (mut sec, mut fig) = (0, 0);
-        for b in &self.blocks {
-            match b {
-                Block::Section(t) => {
-                    sec += 1;
-                    let _ = writeln!(h, "<h2 id=\"sec-{sec}\">{}</h2>", e(t));
-                }
-                Block::Text(t) => {
-                    for p in t.split("\n\n").map(str::trim).filter(|p| !p.is_empty()) {
-                        let _ = writeln!(h, "<p>{}</p>", e(p));
-                    }
-                }
-                Block::Image { caption, path } => {
-                    fig += 1;
-                    let _ = writeln!(
-                        h,
-                        "<figure id=\"fig-{fig}\">\n<img src=\"{}\" alt=\"{}\" loading=\"lazy\">\n\
-                         <figcaption><strong>Figure {fig}.</strong> {}</figcaption>\n</figure>",
-                        e(path),
-                        e(caption),
-                        e(caption)
-                    );
-                }
-                Block::Table {
-                    title,
-                    headers,
-                    rows,
-                } => {
-                    if !title.is_empty() {
-                        let _ = writeln!(h, "<h3>{}</h3>", e(title));
-                    }
-                    h.push_str("<table>\n");
-                    if !headers.is_empty() {
-                        h.push_str("<thead><tr>");
-                        for c in headers {
-                            let _ = write!(h, "<th scope=\"col\">{}</th>", e(c));
-                        }
-                        h.push_str("</tr></thead>\n");
-                    }
-                    h.push_str("<tbody>\n");
-                    for r in rows {
-                        h.push_str("<tr>");
-                        for c in r {
-                            let class = if is_number(c) { " class=\"num\"" } else { "" };
-                            let _ = write!(h, "<td{class}>{}</td>", e(c));
-                        }
-                        h.push_str("</tr>\n");
-                    }
-                    h.push_str("</tbody>\n</table>\n");
-                }
-                Block::Checks { title, rows } => {
-                    if !title.is_empty() {
-                        let _ = writeln!(h, "<h3>{}</h3>", e(title));
-                    }
-                    let refs: Vec<&CheckRow> = rows.iter().collect();
-                    h.push_str(&summary_line(&refs, ""));
-                    h.push_str(
-                        "<table class=\"checks\">\n<thead><tr><th scope=\"col\">Case</th>\
-                         <th scope=\"col\">Check</th><th scope=\"col\">Kind</th><th scope=\"col\">Value</th>\
-                         <th scope=\"col\">Reference</th><th scope=\"col\">Tolerance</th>\
-                         <th scope=\"col\">Result</th><th scope=\"col\">Note</th></tr></thead>\n<tbody>\n",
-                    );
-                    for r in rows {
-                        let (class, verdict) = if r.kind == "report" {
-                            ("report", "REPORTED")
-                        } else if r.passed {
-                            ("pass", "PASS")
-                        } else {
-                            ("fail", "FAIL")
-                        };
-                        let _ = writeln!(
-                            h,
-                            "<tr class=\"{class}\"><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td>\
-                             <td class=\"num\">{}</td><td class=\"num\">{}</td>\
-                             <td class=\"verdict\">{verdict}</td><td class=\"note\">{}</td></tr>",
-                            e(&r.case),
-                            e(&r.name),
-                            e(&r.kind),
-                            e(&fmt_sig(r.value, 4)),
-                            e(&fmt_sig(r.reference, 4)),
-                            e(&fmt_sig(r.tolerance, 4)),
-                            e(&r.note),
-                        );
-                    }
-                    h.push_str("</tbody>\n</table>\n");
-                }
-            }
+        for b in &self.blocks[lead..] {
+            self.render_block(&mut h, b, &mut sec, &mut fig);
         }
 
         if !all.is_empty() {
@@ -378,6 +316,112 @@ impl Report {
         }
         h.push_str("<footer>Generated by shatter-reports.</footer>\n</main>\n</body>\n</html>\n");
         h
+    }
+
+    /// Appends block `b` to `h`, numbering sections and figures as it goes.
+    fn render_block(&self, h: &mut String, b: &Block, sec: &mut usize, fig: &mut usize) {
+        let e = escape;
+        match b {
+            Block::Section(t) => {
+                *sec += 1;
+                let _ = writeln!(h, "<h2 id=\"sec-{sec}\">{}</h2>", e(t));
+            }
+            Block::Text(t) => {
+                for p in t.split("\n\n").map(str::trim).filter(|p| !p.is_empty()) {
+                    let _ = writeln!(h, "<p>{}</p>", e(p));
+                }
+            }
+            Block::Image { caption, path } => {
+                *fig += 1;
+                let _ = writeln!(
+                    h,
+                    "<figure id=\"fig-{fig}\">\n<img src=\"{}\" alt=\"{}\" loading=\"lazy\">\n\
+                         <figcaption><strong>Figure {fig}.</strong> {}</figcaption>\n</figure>",
+                    e(path),
+                    e(caption),
+                    e(caption)
+                );
+            }
+            Block::Table {
+                title,
+                headers,
+                rows,
+            } => {
+                if !title.is_empty() {
+                    let _ = writeln!(h, "<h3>{}</h3>", e(title));
+                }
+                h.push_str("<table>\n");
+                if !headers.is_empty() {
+                    h.push_str("<thead><tr>");
+                    for c in headers {
+                        let _ = write!(h, "<th scope=\"col\">{}</th>", e(c));
+                    }
+                    h.push_str("</tr></thead>\n");
+                }
+                h.push_str("<tbody>\n");
+                for r in rows {
+                    h.push_str("<tr>");
+                    for c in r {
+                        let class = if is_number(c) { " class=\"num\"" } else { "" };
+                        let _ = write!(h, "<td{class}>{}</td>", e(c));
+                    }
+                    h.push_str("</tr>\n");
+                }
+                h.push_str("</tbody>\n</table>\n");
+            }
+            Block::Checks { title, rows } => {
+                if !title.is_empty() {
+                    let _ = writeln!(h, "<h3>{}</h3>", e(title));
+                }
+                let refs: Vec<&CheckRow> = rows.iter().collect();
+                h.push_str(&summary_verdict(&refs, ""));
+                let with_reason = rows
+                    .iter()
+                    .any(|r| r.kind == "gate" || !r.reason.is_empty());
+                h.push_str(
+                        "<table class=\"checks\">\n<thead><tr><th scope=\"col\">Case</th>\
+                         <th scope=\"col\">Check</th><th scope=\"col\">Kind</th><th scope=\"col\">Value</th>\
+                         <th scope=\"col\">Reference</th><th scope=\"col\">Tolerance</th>\
+                         <th scope=\"col\">Result</th>",
+                    );
+                if with_reason {
+                    h.push_str("<th scope=\"col\">Reason for the tolerance</th>");
+                }
+                h.push_str("<th scope=\"col\">Note</th></tr></thead>\n<tbody>\n");
+                for r in rows {
+                    let (class, verdict) = if r.kind == "report" {
+                        ("report", "REPORTED")
+                    } else if r.passed {
+                        ("pass", "PASS")
+                    } else {
+                        ("fail", "FAIL")
+                    };
+                    let _ = write!(
+                        h,
+                        "<tr class=\"{class}\"><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td>\
+                             <td class=\"num\">{}</td><td class=\"num\">{}</td>\
+                             <td class=\"verdict\">{verdict}</td>",
+                        e(&r.case),
+                        e(&r.name),
+                        e(&r.kind),
+                        e(&fmt_sig(r.value, 4)),
+                        e(&fmt_sig(r.reference, 4)),
+                        e(&fmt_sig(r.tolerance, 4)),
+                    );
+                    if with_reason {
+                        // A gate without a reason says so rather than leaving a blank.
+                        let reason = if r.reason.is_empty() && r.kind == "gate" {
+                            "none recorded"
+                        } else {
+                            &r.reason
+                        };
+                        let _ = write!(h, "<td class=\"reason\">{}</td>", e(reason));
+                    }
+                    let _ = writeln!(h, "<td class=\"note\">{}</td></tr>", e(&r.note));
+                }
+                h.push_str("</tbody>\n</table>\n");
+            }
+        }
     }
 
     /// Writes the page to `path` (parent folders are created).
@@ -409,15 +453,6 @@ fn kinds_line(rows: &[&CheckRow]) -> String {
     }
     let _ = write!(line, ", {} figures reported", count("report", true));
     format!("<p class=\"kinds\">{}</p>\n", escape(&line))
-}
-
-fn summary_line(rows: &[&CheckRow], prefix: &str) -> String {
-    let kinds = if rows.is_empty() {
-        String::new()
-    } else {
-        kinds_line(rows)
-    };
-    summary_verdict(rows, prefix) + &kinds
 }
 
 fn summary_verdict(rows: &[&CheckRow], prefix: &str) -> String {
@@ -480,6 +515,7 @@ mod tests {
                 tolerance: 0.1,
                 passed: false,
                 note: String::new(),
+                reason: String::new(),
             }],
         );
         let html = r.to_html();

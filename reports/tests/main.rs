@@ -274,6 +274,7 @@ fn rows() -> Vec<CheckRow> {
             tolerance: 0.01,
             passed: true,
             note: String::new(),
+            reason: "measured 0.4 % <at> 100 nodes".into(),
         },
         CheckRow {
             case: "taylor_bar".into(),
@@ -284,6 +285,7 @@ fn rows() -> Vec<CheckRow> {
             tolerance: 1e-6,
             passed: false,
             note: String::new(),
+            reason: String::new(),
         },
     ]
 }
@@ -316,6 +318,8 @@ fn html_report_contains_everything_escaped() {
     assert!(html.contains("5123"), "4 significant digits of 5123.456");
     assert!(html.contains("1.235e-5"));
     assert!(html.contains("1 of 2 passed, 1 FAILED"));
+    assert!(html.contains("<td class=\"reason\">measured 0.4 % &lt;at&gt; 100 nodes</td>"));
+    assert!(!html.contains("<at>"));
     assert!(html.contains("V&amp;V &lt;report&gt;"));
     assert!(html.contains("&lt;b&gt;markup&lt;/b&gt; &amp; ampersand"));
     assert!(html.contains("a&lt;b"));
@@ -338,4 +342,49 @@ fn fmt_sig_public() {
     assert_eq!(fmt_sig(1234.5678, 4), "1235");
     assert_eq!(fmt_sig(1.0e-9, 4), "1e-9");
     assert_eq!(fmt_sig(-3.0e12, 4), "-3e12");
+}
+
+/// The page opens on the verdict by kind, then the pass count, then the first
+/// section's check tables (before the provenance and the contents); a table with a
+/// gate has a Reason column, where a gate without a reason reads "none recorded", and
+/// a table of bounds and reports alone has none.
+#[test]
+fn first_screen_is_verdict_then_checks_with_reasons() {
+    let mut bound = rows()[0].clone();
+    bound.kind = "bound".into();
+    bound.reason = String::new();
+    bound.name = "energy error".into();
+    let mut r = Report::new("t");
+    r.provenance("commit", "abc123")
+        .section("Checks")
+        .check_table("Gates", &rows())
+        .check_table("Bounds", &[bound])
+        .section("Runs")
+        .text("later");
+    let html = r.to_html();
+    let at = |needle: &str| {
+        html.find(needle)
+            .unwrap_or_else(|| panic!("page lacks {needle:?}"))
+    };
+    assert!(html.contains("1 gates passed (1 failed), 1 bounds held, 0 figures reported"));
+    assert!(at("gates passed") < at("All checks of this report: 2 of 3 passed"));
+    assert!(at("All checks of this report") < at("<h3>Gates</h3>"));
+    assert!(at("<h3>Gates</h3>") < at("<h3>Bounds</h3>"));
+    assert!(
+        at("<h3>Bounds</h3>") < at("abc123"),
+        "checks before the provenance"
+    );
+    assert!(at("<h3>Bounds</h3>") < at("<h3>Contents</h3>"));
+    assert!(at("<h3>Contents</h3>") < at("<p>later</p>"));
+    assert_eq!(
+        html.matches("Reason for the tolerance").count(),
+        1,
+        "only the gates' table"
+    );
+    assert!(html.contains("<td class=\"reason\">none recorded</td>"));
+    // Section numbers still follow the contents' links.
+    assert!(
+        html.contains("<h2 id=\"sec-1\">Checks</h2>")
+            && html.contains("<h2 id=\"sec-2\">Runs</h2>")
+    );
 }
