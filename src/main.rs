@@ -329,6 +329,9 @@ fn run(cli: Cli) -> ExitCode {
                             c.tolerance,
                             shatter::suite::verdict(c)
                         );
+                        if !c.reason.is_empty() {
+                            println!("    reason: {}", c.reason);
+                        }
                     }
                     println!("  {}", shatter_validation::Tally::of_checks(&checks));
                     if outcome.failure.is_some() || checks.iter().any(|c| !c.passed) {

@@ -149,6 +149,7 @@ pub fn write_report_with_history(
                 tolerance: 0.0,
                 passed: false,
                 note: format!("the record is incomplete: {d}"),
+                reason: String::new(),
             });
         }
         if let Some(e) = &r.error {
@@ -161,6 +162,7 @@ pub fn write_report_with_history(
                 tolerance: 0.0,
                 passed: false,
                 note: e.clone(),
+                reason: String::new(),
             });
         }
         for c in &r.checks {
@@ -173,6 +175,7 @@ pub fn write_report_with_history(
                 tolerance: c.tolerance,
                 passed: c.passed,
                 note: c.note.clone(),
+                reason: c.reason.clone(),
             });
         }
     }
@@ -185,13 +188,26 @@ pub fn write_report_with_history(
     page.section("Checks");
     page.text(
         "Every acceptance check of every run, computed from the run's record against the \
-         reference named in its note. Conventions: a check with a non-zero tolerance passes \
-         when |value − reference| is within it (relative to |reference| for positions, \
+         reference named in its note, in three tables: gates compare with an analytic or \
+         experimental reference and say why their tolerance is what it is (the case \
+         file's [validation] table has the same reason beside the key); bounds are \
+         stability, conservation and sanity limits; reports are figures shown without a \
+         verdict. Conventions: a check with a non-zero tolerance passes when \
+         |value − reference| is within it (relative to |reference| for positions, \
          periods and fragment lengths, absolute for counts; see each note); a check with \
-         tolerance 0 is a bound and its reference column holds the bound (≤ for errors, \
-         ≥ for p-values and spacings). SI units unless the note says otherwise.",
+         tolerance 0 has its limit in the reference column (≤ for errors, ≥ for p-values \
+         and spacings). SI units unless the note says otherwise.",
     );
-    page.check_table("All checks", &rows);
+    for (title, kind) in [
+        ("Gates", "gate"),
+        ("Bounds", "bound"),
+        ("Reports", "report"),
+    ] {
+        let of_kind: Vec<CheckRow> = rows.iter().filter(|r| r.kind == kind).cloned().collect();
+        if !of_kind.is_empty() {
+            page.check_table(title, &of_kind);
+        }
+    }
     page.table(
         "Cost and outcome of each run",
         &[

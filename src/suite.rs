@@ -107,7 +107,8 @@ pub fn tally(entries: &[SuiteEntry]) -> shatter_validation::Tally {
 }
 
 /// The suite's table of checks, with the checks that passed and failed (gates and
-/// bounds; reports have no verdict and count in neither).
+/// bounds; reports have no verdict and count in neither). A check with a reason for
+/// its tolerance has it on the line below.
 pub fn format_table(entries: &[SuiteEntry]) -> (String, usize, usize) {
     let mut out = String::new();
     let (mut passed, mut failed) = (0, 0);
@@ -134,6 +135,10 @@ pub fn format_table(entries: &[SuiteEntry]) -> (String, usize, usize) {
                 c.tolerance,
                 verdict(c)
             ));
+            // The reason for a gate's tolerance on its own line, under the check's name.
+            if !c.reason.is_empty() {
+                out.push_str(&format!("{:<20}   reason: {}\n", "", c.reason));
+            }
             match (c.kind, c.passed) {
                 (shatter_validation::CheckKind::Report, _) => {}
                 (_, true) => passed += 1,

@@ -8,7 +8,7 @@ use crate::verification::run_quick;
 use shatter::report::{ReportOutcome, write_report};
 use shatter::suite::{SuiteEntry, load_catalogue, run_suite};
 use shatter_reports::{fmt_sig, html::escape, png_stats};
-use shatter_validation::{Check, read_summary};
+use shatter_validation::{Check, CheckKind, read_summary};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::OnceLock;
@@ -272,7 +272,8 @@ fn report_page_loads_every_image_in_chromium() {
 }
 
 /// The quick suite's checks, one line each: case, check, kind, reference, tolerance,
-/// the value to 2 significant digits (stable across machines) and the verdict.
+/// the value to 2 significant digits (stable across machines) and the verdict, with
+/// the reason for the tolerance on the line below where the check has one.
 fn quick_table(entries: &[SuiteEntry]) -> String {
     let mut out = format!(
         "{:<18} {:<42} {:<6} {:>10} {:>9} {:>9}  {}\n",
@@ -295,9 +296,35 @@ fn quick_table(entries: &[SuiteEntry]) -> String {
                 fmt_sig(c.value, 2),
                 shatter::suite::verdict(c)
             ));
+            if !c.reason.is_empty() {
+                out.push_str(&format!("{:<18}   reason: {}\n", "", c.reason));
+            }
         }
     }
     out
+}
+
+/// Every gate recorded in the quick suite's run records (their summary.json, as
+/// written) carries a reason for its tolerance, and the suite has gates at all.
+fn assert_every_gate_has_a_reason(entries: &[SuiteEntry]) {
+    let mut gates = 0;
+    let mut missing = Vec::new();
+    for e in entries {
+        let Ok(summary) = read_summary(&e.dir) else {
+            continue;
+        };
+        for c in summary.checks.iter().filter(|c| c.kind == CheckKind::Gate) {
+            gates += 1;
+            if c.reason.trim().is_empty() || c.reason.contains('\n') {
+                missing.push(format!("{} {}", e.case, c.name));
+            }
+        }
+    }
+    assert!(gates > 0, "the quick suite recorded no gate");
+    assert!(
+        missing.is_empty(),
+        "gates without a one-line reason for their tolerance: {missing:?}"
+    );
 }
 
 /// The quick suite (every case at its quick tier, run once): its table of checks
@@ -309,6 +336,7 @@ fn report_of_quick_suite_and_its_check_table() {
     let out = scratch("report-quick-suite");
     let entries = run_suite(&cases, &out.join("runs"), false);
     insta::assert_snapshot!("quick_suite_checks", quick_table(&entries));
+    assert_every_gate_has_a_reason(&entries);
 
     let dirs: Vec<PathBuf> = entries.iter().map(|e| e.dir.clone()).collect();
     let outcome = write_report(&dirs, &out.join("report")).expect("report is written");
