@@ -202,3 +202,59 @@ fn a_copy_of_the_repository_alone_loads_every_case_with_its_data() {
         "{data_files} data files read from the copy"
     );
 }
+
+/// The tolerance keys of `[validation]` tables in `text` (a case file) that have no
+/// comment beside them, on the same line or the lines directly above: (line, key).
+/// A tolerance key is one ending in `_tolerance` or `max_energy_error`.
+fn tolerances_without_reason(text: &str) -> Vec<(usize, String)> {
+    let mut in_validation = false;
+    let mut comment_above = false;
+    let mut missing = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with('[') {
+            in_validation = t == "[validation]";
+        }
+        let key = t.split('=').next().unwrap_or("").trim().trim_matches('"');
+        let is_tolerance = t.contains('=')
+            && !t.starts_with('#')
+            && (key.ends_with("_tolerance") || key.ends_with("max_energy_error"));
+        // A tier's override (`"validation.x_tolerance" = ...`) counts as well.
+        if is_tolerance && (in_validation || key.starts_with("validation.")) {
+            let trailing = t.split_once('#').is_some();
+            if !trailing && !comment_above {
+                missing.push((i + 1, key.to_string()));
+            }
+        }
+        // Only a comment line directly above a key is beside it.
+        comment_above = t.starts_with('#');
+    }
+    missing
+}
+
+/// Every tolerance of every shipped case has its reason beside it in the case file
+/// (the experiment's scatter, the measured discretisation error, the property it
+/// bounds, or that it has no measured basis yet).
+#[test]
+fn every_tolerance_in_a_case_file_has_a_reason_beside_it() {
+    let repo = root();
+    let mut missing = Vec::new();
+    for file in case_tomls(&repo) {
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (line, key) in tolerances_without_reason(&text) {
+            missing.push(format!("{}:{line} {key}", file.display()));
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "tolerances without a reason: {missing:?}"
+    );
+    // The scan sees a bare key, a commented one and a tier's override.
+    let sample = "[validation]\nkind = \"x\"\na_tolerance = 1\n# why\nb_tolerance = 2\n\
+                  c_tolerance = 3 # why\n[tiers.quick]\n\"validation.a_tolerance\" = 4\n";
+    let keys: Vec<String> = tolerances_without_reason(sample)
+        .into_iter()
+        .map(|(_, k)| k)
+        .collect();
+    assert_eq!(keys, ["a_tolerance", "validation.a_tolerance"]);
+}
