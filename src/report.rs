@@ -118,7 +118,10 @@ pub fn write_report_with_history(
                 dir.file_name()
                     .map_or("run".to_string(), |n| n.to_string_lossy().to_string())
             },
-            |s| s.case.clone(),
+            |s| match extra_str(s, "variant") {
+                Some(v) => format!("{}_{v}", s.case),
+                None => s.case.clone(),
+            },
         );
         let base = sanitize(&base);
         let mut label = base.clone();

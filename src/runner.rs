@@ -408,6 +408,10 @@ fn run_dim<const D: usize>(
     let mut put = |k: &str, v: serde_json::Value| {
         extra.insert(k.to_string(), v);
     };
+    if let Some(v) = &case.variant {
+        // The quick-suite variant this run is: readers label it `<case>_<variant>`.
+        put("variant", v.clone().into());
+    }
     put(
         "outcome",
         (if failure.is_some() {

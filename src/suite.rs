@@ -2,7 +2,7 @@
 
 use crate::analysis::check_run;
 use crate::runner::{RunOptions, run_case};
-use shatter_cases::{CaseError, LoadedCase, default_case_dir, load_case};
+use shatter_cases::{CaseError, LoadedCase, default_case_dir, load_case, load_variant};
 use shatter_validation::Check;
 use std::path::{Path, PathBuf};
 
@@ -41,12 +41,19 @@ pub struct SuiteEntry {
     pub particle_steps_per_second: f64,
 }
 
-/// Loads every catalogued case at `tier` (refusing the suite if any case is bad).
+/// Loads every catalogued case at `tier`, each followed by its variants (refusing the
+/// suite if any case is bad).
 pub fn load_catalogue(tier: &str) -> Result<Vec<LoadedCase>, CaseError> {
-    catalogue()
-        .iter()
-        .map(|p| load_case(p, Some(tier), &[]))
-        .collect()
+    let mut out = Vec::new();
+    for p in catalogue() {
+        let case = load_case(&p, Some(tier), &[])?;
+        let names: Vec<String> = case.spec.variants.iter().map(|v| v.name.clone()).collect();
+        out.push(case);
+        for name in names {
+            out.push(load_variant(&p, tier, &name)?);
+        }
+    }
+    Ok(out)
 }
 
 /// Runs and checks `cases`, each into `out/<case name>`.
@@ -54,9 +61,9 @@ pub fn run_suite(cases: &[LoadedCase], out: &Path, progress: bool) -> Vec<SuiteE
     cases
         .iter()
         .map(|case| {
-            let dir = out.join(&case.spec.case.name);
+            let dir = out.join(case.label());
             let mut entry = SuiteEntry {
-                case: case.spec.case.name.clone(),
+                case: case.label(),
                 dir: dir.clone(),
                 checks: Vec::new(),
                 error: None,

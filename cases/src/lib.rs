@@ -11,5 +11,5 @@ pub mod validation;
 
 pub use build::build_scene;
 pub use error::CaseError;
-pub use load::{LoadedCase, default_case_dir, load_case};
+pub use load::{LoadedCase, default_case_dir, load_case, load_variant};
 pub use spec::CaseSpec;

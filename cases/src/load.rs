@@ -15,6 +15,54 @@ pub struct LoadedCase {
     pub spec: CaseSpec,
     /// Every material the bodies name, resolved from the case or the library.
     pub materials: BTreeMap<String, MaterialSpec>,
+    /// The quick-suite variant this is (`VariantSpec::name`), if any.
+    pub variant: Option<String>,
+}
+
+impl LoadedCase {
+    /// The case's name, with its variant's: `tensile_rod`, `tensile_rod_v100`.
+    pub fn label(&self) -> String {
+        match &self.variant {
+            Some(v) => format!("{}_{v}", self.spec.case.name),
+            None => self.spec.case.name.clone(),
+        }
+    }
+}
+
+/// The case at `path` at `tier` as its variant `name`: the variant's `set` applied as
+/// overrides after the tier, and its open gates added to `[validation] open`.
+pub fn load_variant(path: &Path, tier: &str, name: &str) -> Result<LoadedCase, CaseError> {
+    let base = load_case(path, Some(tier), &[])?;
+    let Some(v) = base.spec.variants.iter().find(|v| v.name == name) else {
+        let known: Vec<&str> = base.spec.variants.iter().map(|v| v.name.as_str()).collect();
+        return Err(CaseError::new(
+            path,
+            "variants",
+            format!(
+                "has no variant `{name}`; the case's variants: {}",
+                known.join(", ")
+            ),
+        ));
+    };
+    let overrides: Vec<String> = v
+        .set
+        .iter()
+        .map(|(k, value)| format!("{k}={value}"))
+        .collect();
+    let mut case = load_case(path, Some(tier), &overrides)?;
+    if !v.open.is_empty() {
+        let validation = case.spec.validation.get_or_insert_with(toml::Table::new);
+        let open = validation
+            .entry("open")
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let Some(t) = open.as_table_mut() {
+            for (check, why) in &v.open {
+                t.insert(check.clone(), toml::Value::String(why.clone()));
+            }
+        }
+    }
+    case.variant = Some(name.to_string());
+    Ok(case)
 }
 
 /// The material library shipped in `cases/materials.toml`.
@@ -130,6 +178,7 @@ pub fn load_case(
         source,
         spec,
         materials,
+        variant: None,
     })
 }
 
@@ -440,6 +489,21 @@ pub fn validate(
             "physics.packages",
             "\"plasticity\" needs \"deviatoric_stress\"".into(),
         );
+    }
+    for (k, v) in spec.variants.iter().enumerate() {
+        let plain = !v.name.is_empty()
+            && v.name
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        if !plain || spec.variants[..k].iter().any(|w| w.name == v.name) {
+            return err(
+                &format!("variants.{k}.name"),
+                format!(
+                    "must be a distinct name of lower-case letters, digits and `_` (it names the run `{}_<name>`), got `{}`",
+                    spec.case.name, v.name
+                ),
+            );
+        }
     }
     let damage_on = spec.physics.packages.contains(&PackageName::TensileDamage);
     match (&spec.damage, damage_on) {

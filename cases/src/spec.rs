@@ -33,6 +33,24 @@ pub struct CaseSpec {
     /// Which analytic or experimental reference the harness compares this case with.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub validation: Option<toml::Table>,
+    /// Further runs of this case in the quick suite, each with its own overrides.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub variants: Vec<VariantSpec>,
+}
+
+/// A run of a case in the quick suite beside the case itself: the case at its quick
+/// tier with `set` applied, recorded as `<case>_<name>`, with the gates in `open`
+/// shown as open (check name → reason; see `[validation] open`).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VariantSpec {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    #[serde(default)]
+    pub set: BTreeMap<String, toml::Value>,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub open: BTreeMap<String, String>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]

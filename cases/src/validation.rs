@@ -174,8 +174,27 @@ struct Robustness {
 
 /// Refuses a `[validation]` table with no or an unknown `kind`, a key its kind does
 /// not read, or a value of the wrong type, naming the key and the allowed ones.
+///
+/// Every kind also takes `open`: a table of the kind's gates that are open (a known
+/// failure under study), each with its reason, which the checks then show as figures
+/// with what the gate would have said (`open = { "rod.breaks" = "why" }`).
 pub fn check_table(path: &Path, source: &str, table: &toml::Table) -> Result<(), CaseError> {
-    let Err(e) = toml::Value::Table(table.clone()).try_into::<ValidationSpec>() else {
+    let mut table = table.clone();
+    if let Some(open) = table.remove("open") {
+        let ok = open.as_table().is_some_and(|t| {
+            t.values()
+                .all(|v| v.as_str().is_some_and(|s| !s.trim().is_empty()))
+        });
+        if !ok {
+            let err = CaseError::new(
+                path,
+                "validation.open",
+                "must be a table of check names, each with its reason as text, e.g. open = { \"rod.breaks\" = \"why it is open\" }",
+            );
+            return Err(err.at_line(line_of_key(source, "validation.open")));
+        }
+    }
+    let Err(e) = toml::Value::Table(table).try_into::<ValidationSpec>() else {
         return Ok(());
     };
     let message = e.message();
@@ -213,6 +232,21 @@ mod tests {
             check("kind = \"noh\"\npost_shock_window = [0.05, 0.15]\nwall_radius = 0.03\n").is_ok()
         );
         assert!(check("kind = \"taylor_anvil\"\nwall = 0.0\nenergy_tolerance = 1\n").is_ok());
+    }
+
+    #[test]
+    fn open_gates_are_a_table_of_reasons() {
+        assert!(
+            check("kind = \"tensile_rod\"\nopen = { \"rod.breaks\" = \"under study\" }\n").is_ok()
+        );
+        for bad in [
+            "open = [\"rod.breaks\"]",
+            "open = { \"rod.breaks\" = 1 }",
+            "open = { \"rod.breaks\" = \" \" }",
+        ] {
+            let e = check(&format!("kind = \"tensile_rod\"\n{bad}\n")).unwrap_err();
+            assert_eq!(e.key, "validation.open", "{bad}: {e}");
+        }
     }
 
     #[test]

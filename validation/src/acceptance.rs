@@ -4,7 +4,7 @@
 //! The case file's `[validation]` table names the reference (`kind`) and its
 //! parameters; material parameters are read from the record's `materials`.
 
-use crate::check::Check;
+use crate::check::{Check, CheckKind};
 use crate::metrics::{front_position, l1_error, period_from_all_crossings};
 use crate::piston::{MieGruneisen, PistonProblem};
 use crate::plate::plate_period;
@@ -196,7 +196,36 @@ pub fn analyse(run_dir: &Path) -> Result<Vec<Check>, AcceptanceError> {
                 .with_reason("the budget closes exactly in continuous time: the bound caps the time integration's error (level and measured value in the case file)"),
         );
     }
+    if let Some(open) = validation.get("open").and_then(Value::as_object) {
+        for (name, why) in open {
+            let Some(c) = checks.iter_mut().find(|c| &c.name == name) else {
+                return Err(rec.missing(format!(
+                    "the check `{name}` that validation.open names (this run has {})",
+                    checks
+                        .iter()
+                        .map(|c| c.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )));
+            };
+            open_gate(c, why.as_str().unwrap_or(""));
+        }
+    }
     Ok(checks)
+}
+
+/// Turns a gate the case file declares open (a known failure under study, with its
+/// reason) into a figure: it no longer fails the run, and its note says what the gate
+/// would have said, so the open gate is shown with its numbers, never counted passed.
+fn open_gate(c: &mut Check, why: &str) {
+    let verdict = if c.passed { "would pass" } else { "would FAIL" };
+    c.note = format!(
+        "open gate: {why}. {} (the gate's tolerance: {})",
+        c.note, c.reason
+    );
+    c.reason = format!("OPEN GATE, {verdict} within its tolerance {}", c.tolerance);
+    c.kind = CheckKind::Report;
+    c.passed = true;
 }
 
 /// Sod: L1 density error against the exact Riemann solution (Toro 2009, ch. 4).
