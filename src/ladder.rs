@@ -484,7 +484,11 @@ mod tests {
         assert_eq!(quick.len(), 2 * 2 * 3);
         let first = &quick[0];
         assert!(first.label.ends_with("_seed=1"), "{}", first.label);
-        assert!(first.overrides.contains(&"damage.seed=1".to_string()), "{:?}", first.overrides);
+        assert!(
+            first.overrides.contains(&"damage.seed=1".to_string()),
+            "{:?}",
+            first.overrides
+        );
         assert_eq!(rungs(&path, "full").unwrap().len(), 3 * 2 * 5);
     }
 
