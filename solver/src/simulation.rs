@@ -1453,6 +1453,43 @@ mod tests {
         assert!(blocks_state(&sim, 0, (0.0, 1.0)).0[1] < -1.0);
     }
 
+    /// A node starts to damage exactly when its local strain σ_t/E passes its weakest
+    /// flaw, and then at d(D^(1/3))/dt = c_g/h (hydrostatic tension σ: σ_t = σ in and
+    /// out of the plane).
+    #[test]
+    fn damage_starts_when_the_strain_passes_the_weakest_flaw() {
+        let options = crate::damage::DamageOptions::default();
+        let threshold = 2e-3;
+        let flaws = crate::flaws::Flaws {
+            start: vec![0, 2],
+            thresholds: vec![threshold, 5e-3],
+        };
+        let (rho, c2, g, h, dt) = (7900.0, 4570.0f64.powi(2), 77e9, 2e-3, 1e-8);
+        let bulk = rho * c2;
+        let young = crate::damage::young_modulus(bulk, g);
+        let sdev = Tensor::<2>::zeros();
+        let at = |strain: f64| {
+            let p = -strain * young;
+            grown_damage(
+                0.0, &options, &flaws, 2.0, dt, rho, p, c2, g, &sdev, 0.0, h, 0,
+            )
+        };
+        assert_eq!(at(threshold * (1.0 - 1e-9)), 0.0, "below its weakest flaw");
+        let d = at(threshold * (1.0 + 1e-9));
+        let c_l = ((bulk + 4.0 / 3.0 * g) / rho).sqrt();
+        let expected = (dt * 0.4 * c_l / h).powi(3);
+        assert!((d / expected - 1.0).abs() < 1e-12, "{d} against {expected}");
+        // Capped at one active flaw of two: D ≤ ½.
+        let mut d = 0.0;
+        for _ in 0..10_000 {
+            let p = -3e-3 * young;
+            d = grown_damage(
+                d, &options, &flaws, 2.0, dt, rho, p, c2, g, &sdev, 0.0, h, 0,
+            );
+        }
+        assert!((d - 0.5).abs() < 1e-12, "{d}");
+    }
+
     #[test]
     fn a_nan_stops_the_run_naming_step_particle_and_field() {
         let mut scene = gas(50);

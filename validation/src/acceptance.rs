@@ -625,6 +625,50 @@ pub fn node_local_flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64), Acc
     Ok((p, thresholds.len() as f64, n_f * n_nodes))
 }
 
+/// What the solver did with the flaws: among the nodes failed (D = 1) at the last
+/// snapshot, the fraction whose weakest flaw lies below the median weakest flaw of all
+/// nodes, and how many failed. Damage that grows from the flaws fails the weak nodes
+/// first (the fraction is near 1); damage blind to them gives ½ within the binomial
+/// noise ½/√n. `None` when no node has failed.
+pub fn failed_node_flaw_selectivity(
+    run_dir: &Path,
+) -> Result<Option<(f64, usize)>, AcceptanceError> {
+    let rec = Record::open(run_dir)?;
+    failed_weak_fraction(&rec)
+}
+
+fn failed_weak_fraction(rec: &Record) -> Result<Option<(f64, usize)>, AcceptanceError> {
+    let table = read_time_series_csv(rec.dir.join("flaws.csv"))?;
+    let nodes = rec.column(&table, "node")?;
+    let thresholds = rec.column(&table, "threshold")?;
+    // Each node's weakest flaw, by id.
+    let mut weakest: std::collections::BTreeMap<u64, f64> = std::collections::BTreeMap::new();
+    for (&n, &t) in nodes.iter().zip(thresholds) {
+        let e = weakest.entry(n as u64).or_insert(f64::INFINITY);
+        *e = e.min(t);
+    }
+    let mut all: Vec<f64> = weakest.values().copied().collect();
+    if all.is_empty() {
+        return Ok(None);
+    }
+    all.sort_by(f64::total_cmp);
+    let median = all[all.len() / 2];
+    let (_, snap) = rec.snapshot(0)?;
+    let ids = rec.column(&snap, "id")?;
+    let damage = rec.column(&snap, "damage")?;
+    let failed: Vec<f64> = ids
+        .iter()
+        .zip(damage)
+        .filter(|(_, d)| **d >= 1.0)
+        .filter_map(|(id, _)| weakest.get(&(*id as u64)).copied())
+        .collect();
+    if failed.is_empty() {
+        return Ok(None);
+    }
+    let below = failed.iter().filter(|&&t| t < median).count();
+    Ok(Some((below as f64 / failed.len() as f64, failed.len())))
+}
+
 fn tensile_rod(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
     let f = rod_fragment_stats(rec, validation)?;
     let mut checks = vec![
@@ -647,6 +691,17 @@ fn tensile_rod(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptanc
             "√(rod area / fragments ≥ 1 % of its mass) (m), against the Grady-Kipp size: the fragment size of a rod that also breaks along its length (where L_GK is below its height); a figure",
         ),
     ];
+    if let Some((fraction, n)) = failed_weak_fraction(rec)? {
+        // One-sided binomial bound at 1 % for flaw-blind failure: ½ + 2.33·½/√n.
+        let blind = 0.5 + 2.326 * 0.5 / (n as f64).sqrt();
+        checks.push(
+            Check::at_least("weibull.failed_nodes_weak_fraction", fraction, blind)
+                .with_note(format!(
+                    "of the {n} failed nodes, the fraction whose weakest flaw is below the median of all nodes': damage grown from the flaws fails the weak ones first, damage blind to them gives ½"
+                ))
+                .with_reason("the 1 % one-sided binomial bound of flaw-blind failure, ½ + 2.33·½/√n"),
+        );
+    }
     if rec.spec("/damage/seeding")?.as_str() == Some("node_local") {
         let (p, total, expected) = node_local_flaw_statistics(rec.dir)?;
         checks.extend([
