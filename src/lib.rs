@@ -1,6 +1,17 @@
 //! The `shatter` program: runs cases, records their outputs, checks them against
 //! references, and runs the quick suite. The command line is in `main.rs`; this
 //! library is what the acceptance tests drive.
+//!
+//! * [`runner`]: one case → solver run → the record (snapshots, histories, fragments,
+//!   flaws, summary.json, checkpoints and resume);
+//! * [`integrity`], [`lock`], [`io`]: checksummed records, the run-folder lock, atomic
+//!   writes;
+//! * [`analysis`]: a record → its checks (through the validation crate);
+//! * [`suite`]: the quick suite (every case at its quick tier, and its variants);
+//! * [`ladder`]: a case over its rungs, sweep values and seeds, with per-rung
+//!   statistics over the seeds;
+//! * [`nightly`]: every case at its full tier, resumable, with the history over nights;
+//! * [`report`]: the HTML report and its figures; [`table`]: CSV and Parquet tables.
 
 pub mod analysis;
 pub mod integrity;

@@ -1,5 +1,19 @@
 //! Scene files for shatter: the typed TOML schema, the material library, `--set`
 //! overrides and tiers, and the generators that turn a case into particles.
+//!
+//! Data flows case file → [`load_case`] (a [`LoadedCase`]: the validated [`CaseSpec`]
+//! and its materials) → [`build_scene`] (the solver's `Scene`). Modules:
+//!
+//! * [`spec`]: the typed case file (serde; unknown keys refused), including the
+//!   ladder (rungs, sweep, seeds) and the quick-suite variants;
+//! * [`load`]: reading a case, tiers, `--set` overrides, variants ([`load_variant`]),
+//!   the material library and every check of a value's range (bad input is one
+//!   [`CaseError`] naming file, key and allowed values);
+//! * [`validation`]: the keys each `[validation]` kind takes, and `open` gates;
+//! * [`dimensions`]: what 1-D, 2-D, (r, z) and 3-D allow;
+//! * [`lattice`], [`build`]: particles on a lattice per body shape, boundaries,
+//!   loading and the Weibull flaws (their volume per node);
+//! * [`error`]: the one error type, with the line of the offending key.
 
 pub mod build;
 pub mod dimensions;
