@@ -184,3 +184,30 @@ fn rod_fragments_are_identical_at_one_and_two_threads() {
         "fragment lists differ between 1 and 2 threads"
     );
 }
+
+/// `damage.held_flaws = false`: the grips' held nodes carry no flaws and every free
+/// node keeps its one; by default the grips carry flaws like the rest.
+#[test]
+fn grips_without_flaws_leave_every_free_node_its_flaw() {
+    for (held_flaws, overrides) in [
+        (true, vec![]),
+        (false, vec!["damage.held_flaws=false".to_string()]),
+    ] {
+        let loaded = load_case(&case_file("tensile_rod"), Some("quick"), &overrides).unwrap();
+        let scene = shatter_cases::build_scene::<2>(&loaded);
+        let flaws = scene.flaws.as_ref().expect("the rod carries flaws");
+        let mut held = 0;
+        for i in 0..scene.particles.len() {
+            let is_held = scene.particles.motion[i] != shatter_solver::state::FREE;
+            held += is_held as usize;
+            let expected = if is_held && !held_flaws { 0 } else { 1 };
+            assert_eq!(
+                flaws.of(i).len(),
+                expected,
+                "node {i}, held {is_held}, held_flaws {held_flaws}"
+            );
+        }
+        // 3 columns of 25 at each end at 100x25.
+        assert_eq!(held, 2 * 3 * 25, "held nodes of the quick rod");
+    }
+}

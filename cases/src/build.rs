@@ -456,7 +456,8 @@ fn damage_options(spec: &CaseSpec) -> solver::damage::DamageOptions {
 /// (plane 2-D) or cross-section (1-D), the thickness defaulting to the node spacing.
 /// An axisymmetric node is a ring whose mass is 2π r ρ A, and a 3-D node a cell:
 /// m/ρ is already its volume.
-/// Nodes of a material outside `damage.materials` (when given) get 0: no flaws.
+/// Nodes of a material outside `damage.materials` (when given) get 0: no flaws; so do
+/// held nodes with `damage.held_flaws = false`.
 /// `material_names[k]` names the material of index k.
 pub fn flaw_volumes<const D: usize>(
     particles: &ParticleState<D>,
@@ -469,6 +470,9 @@ pub fn flaw_volumes<const D: usize>(
     (0..particles.len())
         .map(|i| {
             let name = material_names.get(particles.material[i] as usize).copied();
+            if !damage.held_flaws && particles.motion[i] != solver::state::FREE {
+                return 0.0;
+            }
             if !damage.materials.is_empty()
                 && !name.is_some_and(|n| damage.materials.iter().any(|m| m == n))
             {

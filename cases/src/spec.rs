@@ -660,6 +660,19 @@ pub struct DamageSpec {
     /// breaks, its Lexan and anvil do not.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub materials: Vec<String>,
+    /// Whether nodes of a held boundary carry flaws (the grips of a driven rod). With
+    /// `false` they never damage, as in Spheral's tensile-rod scripts. Left out of the
+    /// written spec when `true`.
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    pub held_flaws: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_yes(b: &bool) -> bool {
+    *b
 }
 
 fn default_flaws_per_node() -> u32 {
