@@ -620,7 +620,10 @@ pub fn node_local_flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64), Acc
     let thresholds = rec.column(&table, "threshold")?;
     let n_f = rec.spec_f64("/damage/flaws_per_node")?;
     let n_nodes = rec.summary.n_particles as f64;
-    let eps_max = (n_f / (k * volume / n_nodes)).powf(1.0 / m);
+    // The nodes that carry flaws (all, unless some materials or the held grips carry
+    // none): n_f flaws each, sharing the recorded flaw volume.
+    let flawed = thresholds.len() as f64 / n_f;
+    let eps_max = (n_f / (k * volume / flawed)).powf(1.0 / m);
     let (_, p) = crate::weibull::ks_test_power_law(thresholds, eps_max, m);
     Ok((p, thresholds.len() as f64, n_f * n_nodes))
 }
