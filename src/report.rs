@@ -478,19 +478,20 @@ fn length_unit(extent: f64) -> LengthUnit {
 }
 
 /// Unit of a stress or pressure of magnitude up to `max_abs` (Pa).
-/// The von Mises map of the equivalent stresses `vm` (Pa), in the unit that suits
-/// them; `formula` says how σ_eq was formed from the record's columns.
-fn von_mises_map(
-    vm: &[f64],
-    formula: &str,
-) -> (
+/// One field map of a snapshot: file-name key, colour-bar label, the values, the
+/// colour map, the fixed colour range if any, and the caption.
+type MapEntry = (
     String,
     String,
     Vec<f64>,
     Colormap,
     Option<(f64, f64)>,
     String,
-) {
+);
+
+/// The von Mises map of the equivalent stresses `vm` (Pa), in the unit that suits
+/// them; `formula` says how σ_eq was formed from the record's columns.
+fn von_mises_map(vm: &[f64], formula: &str) -> MapEntry {
     let (u, f) = stress_unit(max_abs(vm));
     (
         "von_mises".into(),
@@ -963,14 +964,7 @@ fn field_maps_2d(
         f.equal_aspect = !slender;
         f
     };
-    let mut maps: Vec<(
-        String,
-        String,
-        Vec<f64>,
-        Colormap,
-        Option<(f64, f64)>,
-        String,
-    )> = Vec::new();
+    let mut maps: Vec<MapEntry> = Vec::new();
     if let Some(rho) = snap.column("rho") {
         maps.push((
             "rho".into(),

@@ -5,6 +5,17 @@ use super::{Physics, Response};
 use crate::state::ParticleState;
 use crate::tensor::Tensor;
 
+/// The pressure that damaged material carries: compression in full, tension reduced by
+/// the intact fraction `intact` = 1 - D.
+#[inline]
+fn damaged_pressure(pressure: f64, intact: f64) -> f64 {
+    if pressure < 0.0 {
+        intact * pressure
+    } else {
+        pressure
+    }
+}
+
 /// σ = -P I + (1 - D) S, with tension also reduced by (1 - D): fully damaged
 /// material carries no shear and no tension (Benz & Asphaug 1994; docs/physics.md §3).
 #[inline]
@@ -15,12 +26,7 @@ pub fn total_stress<const D: usize>(
     pressure: f64,
 ) -> Tensor<D> {
     let intact = 1.0 - state.damage[i];
-    let p = if pressure < 0.0 {
-        intact * pressure
-    } else {
-        pressure
-    };
-    let mut sigma = Tensor::<D>::identity() * (-p);
+    let mut sigma = Tensor::<D>::identity() * (-damaged_pressure(pressure, intact));
     if physics.strength {
         sigma += state.deviatoric_stress[i] * intact;
     }
@@ -53,11 +59,7 @@ pub fn out_of_plane_stress<const D: usize>(
     pressure: f64,
 ) -> f64 {
     let intact = 1.0 - state.damage[i];
-    let p = if pressure < 0.0 {
-        intact * pressure
-    } else {
-        pressure
-    };
+    let p = damaged_pressure(pressure, intact);
     let deviator = if physics.strength {
         crate::tensor::out_of_plane_deviator(&state.deviatoric_stress[i]).0 * intact
     } else {
