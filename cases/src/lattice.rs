@@ -284,6 +284,8 @@ mod tests {
         let full_x = shape(
             "kind = \"cylinder\"\nbase = [1.0, 0.0, 0.0]\naxis = \"x\"\nradius = 6.0\nlength = 40.0",
         );
+        // The full cylinder is the quarter mirrored into four quadrants: exactly four
+        // times its nodes.
         let full = lattice(&full_x, [1.0; 3]);
         assert_eq!(full.len(), 4 * pts.len());
         assert!(
