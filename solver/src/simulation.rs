@@ -3,9 +3,9 @@
 
 use crate::boundary::{self, Ghost};
 use crate::geometry::Geometry;
-use crate::neighbours::{NeighbourList, find_neighbours_with_skin_into};
+use crate::neighbours::{find_neighbours_with_skin_into, NeighbourList};
 use crate::physics::{
-    self, Derivative, PairView, Physics, Response, TimeStepVote, hydro, stress, viscosity,
+    self, hydro, stress, viscosity, Derivative, PairView, Physics, Response, TimeStepVote,
 };
 use crate::scene::{DensityUpdate, Scene};
 use crate::state::ParticleState;
@@ -657,9 +657,11 @@ impl<const D: usize> Simulation<D> {
         }
         let mut derivs = std::mem::take(&mut self.derivatives);
         let (physics, response, floor) = (&self.physics, &self.response, self.axis_floor);
+        let damaged_continuity = physics.damage.is_some();
         let pairs_within_support = std::sync::atomic::AtomicUsize::new(0);
         // The per-particle terms that follow from the pair sums: the hoop terms of the
-        // axisymmetric geometry and the Jaumann stress rate.
+        // axisymmetric geometry, the density rate of damaged nodes and the Jaumann
+        // stress rate.
         let finish = |first: usize, chunk: &mut [Derivative<D>]| {
             let mut pairs = 0;
             for (k, d) in chunk.iter_mut().enumerate() {
@@ -692,17 +694,37 @@ impl<const D: usize> Simulation<D> {
                             Tensor::<D>::zeros()
                         };
                     }
-                } else if physics.strength {
-                    let g = response[i].shear_modulus;
-                    d.stress_rate = if g > 0.0 {
-                        stress::jaumann_stress_rate(
-                            &d.velocity_gradient,
-                            &s.deviatoric_stress[i],
-                            g,
-                        )
-                    } else {
-                        Tensor::<D>::zeros()
-                    };
+                } else {
+                    if damaged_continuity && s.damage[i] >= 1.0 {
+                        // A failed node (D = 1) is crack material, bonded to nothing: as
+                        // at a material interface, it keeps its own density scale,
+                        // ρ_i ∇·v (Spheral's form, that of the (r, z) branch above),
+                        // rather than Σ_j m_j v_ij·∇W_ij, which is set by the
+                        // neighbours' densities and, once the failed node's density is
+                        // far below theirs, takes more than its density in one step (a
+                        // failed grip node among separating failed neighbours fell to a
+                        // negative density, docs/fragmentation-study.md). ρ_i ∇·v only
+                        // scales the density, so it never crosses zero while
+                        // |∇·v| dt / 2 < 1, which the Courant step keeps. Partly
+                        // damaged nodes still carry (1 - D) of their bonds and keep the
+                        // continuum form (switching them too broke the flyer strip's
+                        // energy budget; measured in docs/fragmentation-study.md).
+                        let rho = s.density[i];
+                        d.density_rate =
+                            -rho * (d.velocity_gradient.trace() + d.interface_divergence);
+                    }
+                    if physics.strength {
+                        let g = response[i].shear_modulus;
+                        d.stress_rate = if g > 0.0 {
+                            stress::jaumann_stress_rate(
+                                &d.velocity_gradient,
+                                &s.deviatoric_stress[i],
+                                g,
+                            )
+                        } else {
+                            Tensor::<D>::zeros()
+                        };
+                    }
                 }
             }
             // An integer sum: the same in any order.
@@ -1488,6 +1510,80 @@ mod tests {
             );
         }
         assert!((d - 0.5).abs() < 1e-12, "{d}");
+    }
+
+    /// A failed node whose density has fallen far below its failed neighbours'
+    /// while they separate from it: its density rate must be ρ_i ∇·v, a fraction of
+    /// its own density, not Σ_j m_j v_ij·∇W_ij, which is set by the neighbours'
+    /// densities and took a failed grip node of the 400x100 rod through zero in one
+    /// step. The body expands uniformly, v = a x, so ∇·v = 2a (exact for the SPH
+    /// gradient on the lattice's interior up to the kernel's sum error).
+    #[test]
+    fn a_failed_node_far_below_its_neighbours_density_keeps_a_positive_density() {
+        let (dx, n, a) = (1e-3, 11usize, 2e4);
+        let centre = n * n / 2;
+        let mut p = ParticleState::<2>::default();
+        for i in 0..n {
+            for j in 0..n {
+                let x = Vector::<2>::new(
+                    (i as f64 - (n / 2) as f64) * dx,
+                    (j as f64 - (n / 2) as f64) * dx,
+                );
+                p.push(x, x * a, 7900.0 * dx * dx, 7900.0, 0.0, 1.3 * dx, 0);
+            }
+        }
+        p.density[centre] = 10.0;
+        p.damage.iter_mut().for_each(|d| *d = 1.0);
+        let scene = Scene {
+            particles: p,
+            materials: vec![Material {
+                name: "steel".into(),
+                eos: Eos::Linear {
+                    rho0: 7900.0,
+                    bulk_modulus: 160e9,
+                },
+                strength: Strength::Elastic {
+                    shear_modulus: 77e9,
+                },
+            }],
+            packages: vec![
+                Package::Hydro {
+                    density: DensityUpdate::Continuity,
+                },
+                Package::DeviatoricStress,
+                Package::TensileDamage(crate::damage::DamageOptions::default()),
+            ],
+            kernel: Kernel::CubicSpline,
+            h_over_spacing: 1.3,
+            cfl: 0.3,
+            motions: vec![],
+            mirrors: vec![],
+            monitor: MonitorOptions {
+                check_density_bounds: false,
+                ..MonitorOptions::default()
+            },
+            flaws: Some(crate::flaws::Flaws {
+                start: (0..=(n * n) as u32).collect(),
+                thresholds: vec![1e-3; n * n],
+            }),
+            geometry: Default::default(),
+        };
+        let mut sim = Simulation::new(scene).unwrap();
+        let at = |sim: &Simulation<2>| {
+            let k = sim.state.id.iter().position(|&id| id as usize == centre);
+            k.expect("the centre node")
+        };
+        let rate = sim.derivatives_slice()[at(&sim)].density_rate;
+        let expected = -10.0 * 2.0 * a;
+        assert!(
+            (rate / expected - 1.0).abs() < 0.05,
+            "density rate {rate} kg/m³/s against -ρ_i ∇·v = {expected}"
+        );
+        for _ in 0..20 {
+            sim.step(f64::INFINITY).unwrap();
+            let rho = sim.state.density[at(&sim)];
+            assert!(rho > 0.0 && rho < 10.0, "the failed node's density {rho}");
+        }
     }
 
     #[test]
