@@ -1061,6 +1061,9 @@ pub struct DiskFragments {
     pub expected_mass: f64,
     /// Quadrant area / L²: the expected number of fragments.
     pub expected_count: f64,
+    /// Which way the cracks run through the failed nodes of the last snapshot, at
+    /// their initial positions.
+    pub cracks: crate::cracks::CrackOrientation,
 }
 
 /// Fragments and octant statistics of the tensile-disk run in `run_dir`.
@@ -1161,6 +1164,7 @@ fn disk_stats(rec: &Record, validation: &Value) -> Result<DiskFragments, Accepta
         rec.spec_f64("/damage/weibull_k")?,
         rec.spec_f64("/damage/weibull_m")?,
     );
+    let cracks = disk_cracks(rec, &snap, spacing)?;
     let v0 = rec.spec_f64("/loading/v0")?;
     // A uniformly expanding disk, v_r = v0 r/R: dA/A dt = 2 v0/R.
     let strain_rate = 2.0 * v0 / radius;
@@ -1176,7 +1180,39 @@ fn disk_stats(rec: &Record, validation: &Value) -> Result<DiskFragments, Accepta
         expected_size: size,
         expected_mass: rho0 * size * size,
         expected_count: 0.25 * std::f64::consts::PI * radius * radius / (size * size),
+        cracks,
     })
+}
+
+/// The crack orientation of the disk: the nodes failed (D = 1) in the last snapshot
+/// `last`, placed at their positions in the first, neighbourhoods of two spacings
+/// (the nearest two rings of lattice neighbours), radii from the disk's centre.
+fn disk_cracks(
+    rec: &Record,
+    last: &Snapshot,
+    spacing: f64,
+) -> Result<crate::cracks::CrackOrientation, AcceptanceError> {
+    let first = rec.snapshot(rec.summary.snapshots.len().saturating_sub(1))?.1;
+    let (x, y, ids) = (
+        rec.column(&first, "x")?,
+        rec.column(&first, "y")?,
+        rec.column(&first, "id")?,
+    );
+    let failed_ids: std::collections::HashSet<u64> = rec
+        .column(last, "id")?
+        .iter()
+        .zip(rec.column(last, "damage")?)
+        .filter(|(_, d)| **d >= 1.0)
+        .map(|(id, _)| *id as u64)
+        .collect();
+    let failed: Vec<bool> = ids.iter().map(|id| failed_ids.contains(&(*id as u64))).collect();
+    Ok(crate::cracks::crack_orientation(
+        x,
+        y,
+        &failed,
+        (0.0, 0.0),
+        2.01 * spacing,
+    ))
 }
 
 fn tensile_disk(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError> {
@@ -1207,6 +1243,10 @@ fn tensile_disk(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptan
         .bound()
         .with_note(format!(
             "mean radial velocity (m/s) below minus above the diagonal ({v0:.3} - {v1:.3}), within 3 standard errors of the sector scatter"
+        )),
+        Check::report("disk.radial_crack_fraction", d.cracks.radial_fraction, 0.5).with_note(format!(
+            "of the {} failed nodes with a crack direction ({} failed), the fraction whose crack runs within 45° of the radius, at the nodes' initial positions; ½ for cracks of random direction, 1 for the radial cracks from the rim of Grady & Kipp's picture",
+            d.cracks.oriented, d.cracks.failed
         )),
     ];
     for probe in validation

@@ -4,13 +4,14 @@
 //! This crate knows nothing of the solver: it reads what a run recorded
 //! ([`record`]) and compares it with references computed here from the literature
 //! ([`riemann`], [`noh`], [`piston`], [`plate`], [`cylinder`], [`grady_kipp`],
-//! [`weibull`], [`taylor`]) through the
+//! [`weibull`], [`taylor`]; [`cracks`] reads the crack pattern) through the
 //! [`metrics`] and the [`check`] records. SI units throughout.
 
 #![warn(missing_docs)]
 
 pub mod acceptance;
 pub mod check;
+pub mod cracks;
 pub mod cylinder;
 pub mod flyer;
 pub mod grady_kipp;
