@@ -232,6 +232,7 @@ pub fn write_report_with_history(
         out: out.to_path_buf(),
         images: Vec::new(),
         skipped: Vec::new(),
+        headlines: Vec::new(),
     };
     stability_table(&mut page, &runs);
     if let Some(h) = history {
@@ -241,6 +242,24 @@ pub fn write_report_with_history(
     convergence_sections(&mut page, &mut ctx, &runs);
     for run in &runs {
         run_section(&mut page, &mut ctx, run);
+    }
+    if !ctx.headlines.is_empty() {
+        ctx.headlines.sort_by_key(|h| h.0);
+        let figures = ctx
+            .headlines
+            .drain(..)
+            .map(|(_, caption, file, section)| (caption, file, section))
+            .collect();
+        page.lead_with(
+            "Headline results",
+            "The project's headline claims as this report's runs show them, each figure \
+             linked to the section that gives its numbers: fragment size against resolution \
+             beside Grady–Kipp, the expanding tube's probes over the experiment, the Taylor \
+             rods against Johnson & Cook, and error against CPU time. Provenance, the check \
+             tables (gates, bounds, reports, each gate with the reason for its tolerance) \
+             and every run follow.",
+            figures,
+        );
     }
     let index = out.join("index.html");
     page.write(&index)?;
@@ -548,6 +567,27 @@ struct Ctx {
     out: PathBuf,
     images: Vec<Figure>,
     skipped: Vec<String>,
+    /// The first figure drawn for each headline claim (its rank in
+    /// [`headline_rank`]): caption, file, the section it was drawn in.
+    headlines: Vec<(usize, String, String, Option<String>)>,
+}
+
+/// The headline claims of the project, in the order the report leads with them, and
+/// the figure file that shows each: fragment size against resolution beside
+/// Grady-Kipp, the expanding tube's probes over the experiment, the Taylor rods'
+/// length against Johnson & Cook over the ladder, and error against CPU time.
+fn headline_rank(file: &str) -> Option<usize> {
+    if file.ends_with("_fragment_size_against_resolution.png") {
+        Some(0)
+    } else if file.ends_with("_visar_experiment.png") {
+        Some(1)
+    } else if file.starts_with("taylor") && file.contains("final_length") {
+        Some(2)
+    } else if file.ends_with("_work_precision.png") {
+        Some(3)
+    } else {
+        None
+    }
 }
 
 impl Ctx {
@@ -563,6 +603,13 @@ impl Ctx {
         let path = self.out.join(&file);
         match draw(&path) {
             Ok(()) => {
+                if let Some(rank) = headline_rank(&file) {
+                    if !self.headlines.iter().any(|h| h.0 == rank) {
+                        let section = page.last_section().map(String::from);
+                        self.headlines
+                            .push((rank, caption.clone(), file.clone(), section));
+                    }
+                }
                 page.image(caption, file);
                 self.images.push(Figure { path, size });
             }
@@ -1504,9 +1551,10 @@ fn fragments(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
             }
         }
         Err(_) => match disk_fragments(&run.dir) {
-            // The disk's comparison is reported, not gated (issue 5): ρ0 L² per unit
-            // depth for the areal strain rate 2 v0/R of the uniform expansion.
+            // The disk's comparison is reported, not gated: ρ0 L² per unit depth for
+            // the areal strain rate 2 v0/R of the uniform expansion.
             Ok(d) => {
+                crack_direction_map(page, ctx, run, s, &d);
                 caption_extra = format!(
                     " Dashed: the Grady–Kipp fragment mass ρ0 L² = {} kg/m (L = {} mm at \
                      the areal strain rate 2 v0/R = {}/s, {} fragments expected in the \
@@ -1567,6 +1615,82 @@ fn fragments(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
                 marker.as_ref().map(|(m, l)| (*m, l.as_str())),
             )
         },
+    );
+}
+
+/// The disk's failed nodes at their initial positions, coloured by the direction of
+/// the crack through each (validation's `cracks::crack_directions`): radial, round
+/// the centre, or without a direction. The figure behind `disk.radial_crack_fraction`.
+fn crack_direction_map(
+    page: &mut Report,
+    ctx: &mut Ctx,
+    run: &Run,
+    s: &RunSummary,
+    d: &shatter_validation::acceptance::DiskFragments,
+) {
+    use shatter_validation::cracks::{CrackDirection, crack_directions};
+    let (Some(first), Some(last)) = (s.snapshots.first(), s.snapshots.last()) else {
+        return;
+    };
+    let (Ok(first), Ok(last)) = (
+        read_snapshot(run.dir.join(&first.file)),
+        read_snapshot(run.dir.join(&last.file)),
+    ) else {
+        return;
+    };
+    let (Some(x), Some(y), Some(ids), Some(last_ids), Some(damage), Some(spacing)) = (
+        first.column("x"),
+        first.column("y"),
+        first.column("id"),
+        last.column("id"),
+        last.column("damage"),
+        extra_f64(s, "spacing"),
+    ) else {
+        return;
+    };
+    let failed_ids: std::collections::HashSet<u64> = last_ids
+        .iter()
+        .zip(damage)
+        .filter(|(_, d)| **d >= 1.0)
+        .map(|(id, _)| *id as u64)
+        .collect();
+    let failed: Vec<bool> = ids.iter().map(|id| failed_ids.contains(&(*id as u64))).collect();
+    if !failed.iter().any(|&f| f) {
+        return;
+    }
+    let directions = crack_directions(x, y, &failed, (0.0, 0.0), 2.01 * spacing);
+    let values: Vec<f64> = directions
+        .iter()
+        .map(|k| match k {
+            CrackDirection::Radial => 1.0,
+            CrackDirection::Hoop => -1.0,
+            _ => 0.0,
+        })
+        .collect();
+    let mut spec = FieldMap::new(
+        format!("{}: direction of the crack at each failed node", run.label),
+        "crack direction: +1 radial, −1 round the centre, 0 none",
+    );
+    spec.length_unit = length_unit(range(x).1 - range(x).0);
+    spec.colormap = Colormap::Diverging;
+    spec.range = Some((-1.0, 1.0));
+    spec.particle_spacing = Some(1.06 * spacing);
+    ctx.figure(
+        page,
+        spec.size,
+        format!("{}_crack_directions.png", run.label),
+        format!(
+            "{}: the nodes failed at the end, at their initial positions, coloured by the \
+             direction of the line of failed nodes through each (the principal axis of the \
+             failed neighbours within two spacings): red radial (within 45° of the radius), \
+             blue round the centre, white without a direction. Of the {} nodes with a \
+             direction, {} run radially ({} failed in all); ½ for random directions.",
+            run.label,
+            d.cracks.oriented,
+            fmt_sig(d.cracks.radial_fraction, 3),
+            d.cracks.failed
+        ),
+        |p| render_field_map(p, &spec, x, y, &values, Some(&failed)),
     );
 }
 
@@ -1635,6 +1759,7 @@ fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
             );
         }
     }
+    failed_node_thresholds(page, ctx, run, s, node, thresholds);
     let n_nodes = s.n_particles as usize;
     if n_nodes == 0 || thresholds.len() < n_nodes {
         return;
@@ -1702,6 +1827,85 @@ fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
             )
         },
         |p| histogram_with_expectation(p, &spec, &edges, &obs, &exp),
+    );
+}
+
+/// The weakest flaw of each node that failed (D = 1 in the last snapshot) against
+/// the weakest flaws of all flawed nodes, in log bins: damage grown from the flaws
+/// fails the weak nodes first, so the failed nodes' histogram leans to the low
+/// strains; failure blind to the flaws would follow the scaled histogram of all
+/// nodes (the expectation drawn). The check `weibull.failed_nodes_weak_fraction`
+/// gates the same data by the median.
+fn failed_node_thresholds(
+    page: &mut Report,
+    ctx: &mut Ctx,
+    run: &Run,
+    s: &RunSummary,
+    node: &[f64],
+    thresholds: &[f64],
+) {
+    let mut weakest: std::collections::BTreeMap<u64, f64> = Default::default();
+    for (&i, &t) in node.iter().zip(thresholds) {
+        let w = weakest.entry(i as u64).or_insert(f64::INFINITY);
+        *w = w.min(t);
+    }
+    let Some(last) = s.snapshots.last() else {
+        return;
+    };
+    let Ok(snap) = read_snapshot(run.dir.join(&last.file)) else {
+        return;
+    };
+    let (Some(ids), Some(damage)) = (snap.column("id"), snap.column("damage")) else {
+        return;
+    };
+    let failed: Vec<f64> = ids
+        .iter()
+        .zip(damage)
+        .filter(|(_, d)| **d >= 1.0)
+        .filter_map(|(id, _)| weakest.get(&(*id as u64)).copied())
+        .collect();
+    let all: Vec<f64> = weakest.values().copied().collect();
+    let (lo, hi) = range(&all);
+    if failed.is_empty() || lo <= 0.0 || hi <= lo {
+        return;
+    }
+    let bins = 20;
+    let (a, b) = (lo * (1.0 - 1e-9), hi * (1.0 + 1e-9));
+    let edges: Vec<f64> = (0..=bins)
+        .map(|i| a * (b / a).powf(i as f64 / bins as f64))
+        .collect();
+    let histogram = |values: &[f64]| {
+        let mut counts = vec![0.0; bins];
+        for &t in values {
+            let i = edges.partition_point(|e| *e <= t).saturating_sub(1);
+            counts[i.min(bins - 1)] += 1.0;
+        }
+        counts
+    };
+    let observed = histogram(&failed);
+    let scale = failed.len() as f64 / all.len() as f64;
+    let expected: Vec<f64> = histogram(&all).iter().map(|c| c * scale).collect();
+    let spec = ChartSpec::new(
+        format!("{}: weakest flaw of the failed nodes", run.label),
+        "weakest activation threshold of a node ε (–)",
+        "failed nodes per bin",
+    )
+    .scales(Scale::Log, Scale::Log)
+    .size(1000, 620);
+    ctx.figure(
+        page,
+        spec.size,
+        format!("{}_failed_node_thresholds.png", run.label),
+        format!(
+            "{}: the weakest flaw of each of the {} nodes failed at the end (bars) against \
+             the weakest flaws of all {} flawed nodes scaled to that number (what failure \
+             blind to the flaws would give, the line): the failed nodes' excess at low \
+             strains is the flaws at work.",
+            run.label,
+            failed.len(),
+            all.len()
+        ),
+        |p| histogram_with_expectation(p, &spec, &edges, &observed, &expected),
     );
 }
 

@@ -69,6 +69,8 @@ enum Block {
     Image {
         caption: String,
         path: String,
+        /// The title of the section the figure comes from, linked under it.
+        link: Option<String>,
     },
     Table {
         title: String,
@@ -184,7 +186,37 @@ impl Report {
         self.blocks.push(Block::Image {
             caption: caption.into(),
             path: relative_path.into(),
+            link: None,
         });
+        self
+    }
+
+    /// The title of the last section started, if any.
+    pub fn last_section(&self) -> Option<&str> {
+        self.blocks.iter().rev().find_map(|b| match b {
+            Block::Section(t) => Some(t.as_str()),
+            _ => None,
+        })
+    }
+
+    /// Puts a section at the very front of the page, before everything added so far:
+    /// `title`, the paragraph `text`, and `figures` as (caption, relative path, title
+    /// of the section the figure is discussed in, linked under its caption). Being
+    /// the page's first section it is drawn right under the verdict, before the
+    /// provenance and the contents: the first screen shows the answers.
+    pub fn lead_with(
+        &mut self,
+        title: impl Into<String>,
+        text: impl Into<String>,
+        figures: Vec<(String, String, Option<String>)>,
+    ) -> &mut Self {
+        let mut lead = vec![Block::Section(title.into()), Block::Text(text.into())];
+        lead.extend(
+            figures
+                .into_iter()
+                .map(|(caption, path, link)| Block::Image { caption, path, link }),
+        );
+        self.blocks.splice(0..0, lead);
         self
     }
 
@@ -331,12 +363,27 @@ impl Report {
                     let _ = writeln!(h, "<p>{}</p>", e(p));
                 }
             }
-            Block::Image { caption, path } => {
+            Block::Image {
+                caption,
+                path,
+                link,
+            } => {
                 *fig += 1;
+                // The linked section's number: sections are numbered in page order.
+                let target = link.as_ref().and_then(|t| {
+                    self.blocks
+                        .iter()
+                        .filter(|b| matches!(b, Block::Section(_)))
+                        .position(|b| matches!(b, Block::Section(s) if s == t))
+                        .map(|k| (k + 1, t))
+                });
+                let more = target.map_or(String::new(), |(k, t)| {
+                    format!(" <a href=\"#sec-{k}\">More in “{}”.</a>", e(t))
+                });
                 let _ = writeln!(
                     h,
                     "<figure id=\"fig-{fig}\">\n<img src=\"{}\" alt=\"{}\" loading=\"lazy\">\n\
-                         <figcaption><strong>Figure {fig}.</strong> {}</figcaption>\n</figure>",
+                         <figcaption><strong>Figure {fig}.</strong> {}{more}</figcaption>\n</figure>",
                     e(path),
                     e(caption),
                     e(caption)
@@ -522,5 +569,35 @@ mod tests {
         assert!(!html.contains("</script><b>"));
         assert!(html.contains("0 of 1 passed, 1 FAILED"));
         assert!(html.contains("NaN"));
+    }
+
+    /// The lead section goes in front of everything added before it, above the
+    /// provenance, and its figures link to the sections they came from.
+    #[test]
+    fn the_lead_section_comes_first_and_links_to_its_sources() {
+        let mut r = Report::new("t");
+        r.provenance("commit", "abc");
+        r.section("Checks");
+        r.text("the tables");
+        r.section("Run rod");
+        r.image("fragments", "rod.png");
+        r.lead_with(
+            "Headline results",
+            "answers first",
+            vec![(
+                "fragments".into(),
+                "rod.png".into(),
+                Some("Run rod".into()),
+            )],
+        );
+        let html = r.to_html();
+        let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("{s} missing"));
+        let provenance = at("<table class=\"provenance\">");
+        assert!(at("<h2 id=\"sec-1\">Headline results</h2>") < provenance);
+        assert!(provenance < at(">Checks<"));
+        assert_eq!(r.last_section(), Some("Run rod"));
+        // Sections: 1 Headline results, 2 Checks, 3 Run rod.
+        assert!(html.contains("<a href=\"#sec-3\">More in “Run rod”.</a>"));
+        assert!(html.contains("<h2 id=\"sec-3\">Run rod</h2>"));
     }
 }
