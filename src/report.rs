@@ -1663,17 +1663,17 @@ fn crack_direction_map(
         .iter()
         .map(|k| match k {
             CrackDirection::Radial => 1.0,
-            CrackDirection::Hoop => -1.0,
-            _ => 0.0,
+            CrackDirection::Hoop => 0.0,
+            _ => 0.5,
         })
         .collect();
     let mut spec = FieldMap::new(
         format!("{}: direction of the crack at each failed node", run.label),
-        "crack direction: +1 radial, −1 round the centre, 0 none",
+        "crack direction: 1 radial, 0 round the centre, ½ none",
     );
     spec.length_unit = length_unit(range(x).1 - range(x).0);
-    spec.colormap = Colormap::Diverging;
-    spec.range = Some((-1.0, 1.0));
+    spec.colormap = Colormap::Viridis;
+    spec.range = Some((0.0, 1.0));
     spec.particle_spacing = Some(1.06 * spacing);
     ctx.figure(
         page,
@@ -1682,8 +1682,8 @@ fn crack_direction_map(
         format!(
             "{}: the nodes failed at the end, at their initial positions, coloured by the \
              direction of the line of failed nodes through each (the principal axis of the \
-             failed neighbours within two spacings): red radial (within 45° of the radius), \
-             blue round the centre, white without a direction. Of the {} nodes with a \
+             failed neighbours within two spacings): yellow radial (within 45° of the radius), \
+             purple round the centre, green without a direction. Of the {} nodes with a \
              direction, {} run radially ({} failed in all); ½ for random directions.",
             run.label,
             d.cracks.oriented,
