@@ -483,3 +483,30 @@ fn unknown_damage_coupling() {
         "lists the allowed values: {msg}"
     );
 }
+
+#[test]
+fn unknown_output_format() {
+    let msg = refuse_flags(
+        "unknown_output_format",
+        &["--set", "output.formats=[\"csv\",\"xml\"]"],
+        Names::Key("output.formats"),
+    );
+    for f in ["`csv`", "`vtk`", "`parquet`"] {
+        assert!(msg.contains(f), "lists the allowed formats ({f}): {msg}");
+    }
+}
+
+/// VTK alone leaves the checks and the report no table to read: refused, naming the
+/// two formats that would do.
+#[test]
+fn output_formats_without_a_table() {
+    let msg = refuse_flags(
+        "output_formats_without_a_table",
+        &["--set", "output.formats=[\"vtk\"]"],
+        Names::Key("output.formats"),
+    );
+    assert!(
+        msg.contains("`csv`") && msg.contains("`parquet`"),
+        "names the formats the checks read: {msg}"
+    );
+}

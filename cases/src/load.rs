@@ -771,6 +771,14 @@ pub fn validate(
             );
         }
     }
+    // Every format can be written in every scene (1-D to 3-D, planar or (r, z)); the
+    // list must hold a table the checks and the report read.
+    if !(spec.output.writes(OutputFormat::Csv) || spec.output.writes(OutputFormat::Parquet)) {
+        return err(
+            "output.formats",
+            "the checks and the report read the snapshots as CSV or Parquet: list `csv` or `parquet` (allowed: `csv`, `vtk`, `parquet`)".into(),
+        );
+    }
     for (k, bnd) in spec.boundaries.iter().enumerate() {
         match bnd {
             BoundarySpec::Held {
