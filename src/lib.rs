@@ -11,6 +11,8 @@
 //! * [`ladder`]: a case over its rungs, sweep values and seeds, with per-rung
 //!   statistics over the seeds;
 //! * [`nightly`]: every case at its full tier, resumable, with the history over nights;
+//! * [`snapshot`]: a snapshot's fields as CSV, Parquet and VTK, and the reader of the
+//!   recorded ones (Parquet where written, else CSV);
 //! * [`report`]: the HTML report and its figures; [`table`]: CSV and Parquet tables.
 
 pub mod analysis;
@@ -21,5 +23,6 @@ pub mod lock;
 pub mod nightly;
 pub mod report;
 pub mod runner;
+pub mod snapshot;
 pub mod suite;
 pub mod table;

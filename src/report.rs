@@ -10,6 +10,7 @@
 //! references, from the record, as the acceptance checks build them.
 
 use crate::runner::git_commit;
+use crate::snapshot::read_recorded;
 use serde_json::Value;
 use shatter_reports::{
     ChartSpec, CheckRow, Colormap, FieldMap, LegendPosition, LengthUnit, Report, ReportError,
@@ -17,9 +18,10 @@ use shatter_reports::{
     loglog_cumulative_mass, render_field_map, work_precision,
 };
 use shatter_validation::acceptance::{
-    analyse, disk_fragments, piston_reference, rod_fragments, sod_reference_profile,
+    analyse_with, disk_fragments_with, piston_reference, rod_fragments, sod_reference_profile,
+    tube_analysis_with,
 };
-use shatter_validation::{Check, RunSummary, Snapshot, read_snapshot, read_summary};
+use shatter_validation::{Check, RunSummary, Snapshot, read_summary};
 use std::path::{Path, PathBuf};
 
 /// Why no page could be written (a plot that cannot be drawn only adds a note).
@@ -80,7 +82,7 @@ fn load_run(dir: &Path) -> (Option<RunSummary>, Vec<Check>, Option<String>) {
         let checks = summary.checks.clone();
         return (Some(summary), checks, None);
     }
-    match analyse(dir) {
+    match analyse_with(dir, &read_recorded) {
         Ok(c) => (Some(summary), c, None),
         Err(e) => (Some(summary), Vec::new(), Some(e.to_string())),
     }
@@ -617,7 +619,7 @@ fn run_section(page: &mut Report, ctx: &mut Ctx, run: &Run) {
     let tu = time_unit(t_end);
     let last = s.snapshots.last().cloned();
     match &last {
-        Some(snap_ref) => match read_snapshot(run.dir.join(&snap_ref.file)) {
+        Some(snap_ref) => match read_recorded(&run.dir, snap_ref) {
             Ok(snap) => {
                 if s.dimension == 1 {
                     profiles_1d(page, ctx, run, s, &snap, snap_ref.time, tu);
@@ -1321,7 +1323,7 @@ fn histories(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
 /// The expanding tube's probes against the experiment's traces, the simulated times
 /// moved by each probe's best shift (the experiments' time origin is arbitrary).
 fn tube_visar_overlay(page: &mut Report, ctx: &mut Ctx, run: &Run) {
-    let Ok(t) = shatter_validation::acceptance::tube_analysis(&run.dir) else {
+    let Ok(t) = tube_analysis_with(&run.dir, &read_recorded) else {
         return;
     };
     let mut owned: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
@@ -1463,7 +1465,7 @@ fn fragments(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
         return;
     }
     // The expanding tube's rings beside the recovered fragments of shot LLNL-2.
-    if let Ok(t) = shatter_validation::acceptance::tube_analysis(&run.dir) {
+    if let Ok(t) = tube_analysis_with(&run.dir, &read_recorded) {
         if !t.reference_fragment_masses.is_empty() {
             curves.push((
                 "LLNL-2 recovered (Vogler et al. 2003)".to_string(),
@@ -1480,7 +1482,7 @@ fn fragments(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
             let total_mass = s
                 .snapshots
                 .last()
-                .and_then(|l| read_snapshot(run.dir.join(&l.file)).ok())
+                .and_then(|l| read_recorded(&run.dir, l).ok())
                 .and_then(|snap| snap.column("mass").map(|m| m.iter().sum::<f64>()));
             match (rod_length, total_mass) {
                 (Some(l), Some(m)) if l > 0.0 => {
@@ -1503,7 +1505,7 @@ fn fragments(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
                 _ => None,
             }
         }
-        Err(_) => match disk_fragments(&run.dir) {
+        Err(_) => match disk_fragments_with(&run.dir, &read_recorded) {
             // The disk's comparison is reported, not gated (issue 5): ρ0 L² per unit
             // depth for the areal strain rate 2 v0/R of the uniform expansion.
             Ok(d) => {

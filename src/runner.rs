@@ -5,7 +5,7 @@ use crate::integrity::{Identity, RefusedCheckpoint};
 use crate::io::{CsvTable, WriteError, prepare_dir, write_atomic};
 use indicatif::{ProgressBar, ProgressStyle};
 use shatter_cases::LoadedCase;
-use shatter_cases::spec::{PackageName, ProbeComponentName};
+use shatter_cases::spec::{OutputFormat, PackageName, ProbeComponentName};
 use shatter_solver::Vector;
 use shatter_solver::probe::{Probe, ProbeComponent};
 use shatter_solver::{Simulation, SolverError};
@@ -236,9 +236,10 @@ fn run_dim<const D: usize>(
         snapshots = state
             .snapshots
             .into_iter()
-            .map(|(t, file)| SnapshotRef {
-                time: f64::from_bits(t),
+            .enumerate()
+            .map(|(k, (t, file))| SnapshotRef {
                 file,
+                ..snapshot_ref(k, f64::from_bits(t), spec)
             })
             .collect();
         last_fragments = state.last_fragments;
@@ -317,17 +318,29 @@ fn run_dim<const D: usize>(
         while next_snapshot < snapshot_times.len()
             && snapshot_times[next_snapshot] <= sim.time + eps
         {
-            let file = format!("snapshot_{next_snapshot:03}.csv");
-            write_snapshot(&sim, strength, &out_dir.join(&file))?;
-            if damage_on {
-                let frag_file = format!("fragments_{next_snapshot:03}.csv");
-                write_fragments(&sim, &breakable, &out_dir.join(&frag_file))?;
+            let snapshot = snapshot_ref(next_snapshot, sim.time, spec);
+            let labels = if damage_on {
+                let (fragments, labels) = fragments_of(&sim, &breakable);
+                let frag_file = fragments_file(next_snapshot);
+                write_fragments::<D>(&fragments, &out_dir.join(&frag_file))?;
                 last_fragments = Some(frag_file);
+                Some(labels)
+            } else {
+                None
+            };
+            let fields = crate::snapshot::Fields::of(&sim, strength, labels.as_deref());
+            if spec.output.writes(OutputFormat::Csv) {
+                fields.write_csv(&out_dir.join(&snapshot.file))?;
             }
-            snapshots.push(SnapshotRef {
-                time: sim.time,
-                file,
-            });
+            if let Some(file) = &snapshot.parquet {
+                fields.write_parquet(&out_dir.join(file))?;
+            }
+            snapshots.push(snapshot);
+            if let Some(file) = &snapshots[next_snapshot].vtk {
+                fields.write_vtu(&out_dir.join(file))?;
+                // The series so far: a stopped run still opens as one.
+                crate::snapshot::write_pvd(out_dir, &snapshots)?;
+            }
             next_snapshot += 1;
         }
         if next_history <= sim.time + eps {
@@ -486,11 +499,15 @@ fn run_dim<const D: usize>(
     if flaw_record.is_some() {
         files.push("flaws.csv".into());
     }
-    for s in &snapshots {
-        files.push(s.file.clone());
+    for (k, s) in snapshots.iter().enumerate() {
+        files.extend(s.files().into_iter().map(String::from));
         if damage_on {
-            files.push(s.file.replacen("snapshot_", "fragments_", 1));
+            files.push(fragments_file(k));
         }
+    }
+    if spec.output.writes(OutputFormat::Vtk) {
+        files.push(crate::snapshot::PVD_FILE.into());
+        extra.insert("vtk_series".into(), crate::snapshot::PVD_FILE.into());
     }
     files.push("history.csv".into());
     files.extend(probes.iter().map(|p| format!("visar_{}.csv", p.name)));
@@ -538,78 +555,38 @@ pub fn write_summary(dir: &Path, summary: &RunSummary) -> Result<(), WriteError>
     write_atomic(&dir.join("summary.json"), text.as_bytes())
 }
 
-fn write_snapshot<const D: usize>(
-    sim: &Simulation<D>,
-    strength: bool,
-    path: &Path,
-) -> Result<(), WriteError> {
-    let axes = ["x", "y", "z"];
-    let vel = ["vx", "vy", "vz"];
-    let mut cols: Vec<&str> = axes[..D].to_vec();
-    cols.extend_from_slice(&vel[..D]);
-    cols.extend_from_slice(&["rho", "p", "e", "h", "mass", "material", "id"]);
-    // The deviatoric stress: S_xx in 1-D; the in-plane S_xx, S_yy, S_xy in 2-D; all
-    // six independent components of the symmetric S in 3-D (S_zz = -S_xx - S_yy to
-    // round-off, written so that no reader has to know that).
-    if strength {
-        cols.extend_from_slice(&["damage", "plastic_strain"]);
-        cols.extend_from_slice(match D {
-            1 => &["sxx"][..],
-            2 => &["sxx", "syy", "sxy"][..],
-            _ => &["sxx", "syy", "szz", "sxy", "sxz", "syz"][..],
-        });
+/// The files of snapshot `k` at `time` in the case's formats: the table `file` is
+/// the CSV, or the Parquet file when no CSV is written.
+fn snapshot_ref(k: usize, time: f64, spec: &shatter_cases::spec::CaseSpec) -> SnapshotRef {
+    let out = &spec.output;
+    let parquet = out
+        .writes(OutputFormat::Parquet)
+        .then(|| format!("snapshot_{k:03}.parquet"));
+    SnapshotRef {
+        time,
+        file: if out.writes(OutputFormat::Csv) {
+            format!("snapshot_{k:03}.csv")
+        } else {
+            parquet.clone().expect("the case lists csv or parquet")
+        },
+        parquet,
+        vtk: out
+            .writes(OutputFormat::Vtk)
+            .then(|| format!("snapshot_{k:03}.vtu")),
     }
-    let mut t = CsvTable::new(&cols);
-    let s = &sim.state;
-    let mut order: Vec<usize> = (0..s.len()).collect();
-    order.sort_by_key(|&i| s.id[i]);
-    let mut row = Vec::with_capacity(cols.len());
-    for i in order {
-        row.clear();
-        row.extend(s.position[i].iter());
-        row.extend(s.velocity[i].iter());
-        let mat = &sim.scene.materials[s.material[i] as usize];
-        let p = mat
-            .eos
-            .pressure(s.density[i], s.specific_internal_energy[i]);
-        row.extend_from_slice(&[
-            s.density[i],
-            p,
-            s.specific_internal_energy[i],
-            s.smoothing_length[i],
-            s.mass[i],
-            s.material[i] as f64,
-            s.id[i] as f64,
-        ]);
-        if strength {
-            row.push(s.damage[i]);
-            row.push(s.plastic_strain[i]);
-            let sd = &s.deviatoric_stress[i];
-            row.push(sd[(0, 0)]);
-            if D == 2 {
-                row.push(sd[(1, 1)]);
-                row.push(sd[(0, 1)]);
-            }
-            if D == 3 {
-                row.push(sd[(1, 1)]);
-                row.push(sd[(2, 2)]);
-                row.push(sd[(0, 1)]);
-                row.push(sd[(0, 2)]);
-                row.push(sd[(1, 2)]);
-            }
-        }
-        t.row(&row);
-    }
-    t.write(path)
+}
+
+/// The fragment table of snapshot `k`.
+fn fragments_file(k: usize) -> String {
+    format!("fragments_{k:03}.csv")
 }
 
 /// Fragments (friends-of-friends over nodes below the damage threshold) of the
-/// current state, heaviest first.
-fn write_fragments<const D: usize>(
+/// current state, heaviest first, and each node's fragment index (by state index).
+fn fragments_of<const D: usize>(
     sim: &Simulation<D>,
     breakable: &[bool],
-    path: &Path,
-) -> Result<(), WriteError> {
+) -> (Vec<shatter_solver::fragments::Fragment>, Vec<Option<u32>>) {
     use shatter_solver::fragments::{DEFAULT_DAMAGE_THRESHOLD, find_fragments, linking_length};
     let s = &sim.state;
     // Nodes of other materials count as fully damaged: never in a fragment.
@@ -626,7 +603,7 @@ fn write_fragments<const D: usize>(
             }
         })
         .collect();
-    let (fragments, _) = find_fragments(
+    find_fragments(
         &s.position,
         &s.velocity,
         &s.mass,
@@ -635,7 +612,14 @@ fn write_fragments<const D: usize>(
         &s.id,
         DEFAULT_DAMAGE_THRESHOLD,
         linking_length(&sim.physics),
-    );
+    )
+}
+
+/// The fragment table: one row per fragment, heaviest first.
+fn write_fragments<const D: usize>(
+    fragments: &[shatter_solver::fragments::Fragment],
+    path: &Path,
+) -> Result<(), WriteError> {
     let axes = ["x", "y", "z"];
     let vel = ["vx", "vy", "vz"];
     let mut cols: Vec<&str> = vec!["fragment", "mass", "nodes"];

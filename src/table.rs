@@ -40,6 +40,8 @@ pub enum Cells {
     Text(Vec<String>),
     /// Parquet `UInt64`.
     UInt(Vec<Option<u64>>),
+    /// Parquet `Int64`.
+    Int(Vec<Option<i64>>),
     /// Parquet `Float64`.
     Float(Vec<Option<f64>>, FloatFormat),
 }
@@ -49,6 +51,7 @@ impl Cells {
         match self {
             Cells::Text(v) => v.len(),
             Cells::UInt(v) => v.len(),
+            Cells::Int(v) => v.len(),
             Cells::Float(v, _) => v.len(),
         }
     }
@@ -57,6 +60,7 @@ impl Cells {
         match self {
             Cells::Text(v) => v[row].clone(),
             Cells::UInt(v) => v[row].map(|x| x.to_string()).unwrap_or_default(),
+            Cells::Int(v) => v[row].map(|x| x.to_string()).unwrap_or_default(),
             Cells::Float(v, f) => v[row].map(|x| f.format(x)).unwrap_or_default(),
         }
     }
@@ -114,6 +118,7 @@ impl Table {
                 match cells {
                     Cells::Text(v) => Column::new(name, v),
                     Cells::UInt(v) => Column::new(name, v),
+                    Cells::Int(v) => Column::new(name, v),
                     Cells::Float(v, _) => Column::new(name, v),
                 }
             })

@@ -9,7 +9,8 @@ use crate::metrics::{front_position, l1_error, period_from_all_crossings};
 use crate::piston::{MieGruneisen, PistonProblem};
 use crate::plate::plate_period;
 use crate::record::{
-    RecordError, RunSummary, Snapshot, read_snapshot, read_summary, read_time_series_csv,
+    RecordError, RunSummary, Snapshot, SnapshotReader, read_csv_snapshot, read_summary,
+    read_time_series_csv,
 };
 use crate::riemann::{GasState, sample};
 use serde_json::Value;
@@ -34,14 +35,19 @@ pub enum AcceptanceError {
 struct Record<'a> {
     dir: &'a Path,
     summary: RunSummary,
+    read_snapshot: SnapshotReader<'a>,
 }
 
 impl<'a> Record<'a> {
     /// The record of `dir`, verified against its manifest before any file is read.
-    fn open(dir: &'a Path) -> Result<Self, RecordError> {
+    fn open(dir: &'a Path, read_snapshot: SnapshotReader<'a>) -> Result<Self, RecordError> {
         let summary = read_summary(dir)?;
         crate::manifest::verify_record(dir, &summary)?;
-        Ok(Record { dir, summary })
+        Ok(Record {
+            dir,
+            summary,
+            read_snapshot,
+        })
     }
 
     /// The fragment table of the run's last snapshot.
@@ -108,7 +114,7 @@ impl<'a> Record<'a> {
                     .ok_or_else(|| self.missing("snapshots"))?,
             )
             .ok_or_else(|| self.missing("snapshots"))?;
-        Ok((s.time, read_snapshot(self.dir.join(&s.file))?))
+        Ok((s.time, (self.read_snapshot)(self.dir, s)?))
     }
 
     /// The smallest value of each of `columns` over every snapshot (no node through a
@@ -150,7 +156,16 @@ fn num(v: &Value, key: &str) -> Option<f64> {
 /// The checks of the run recorded in `run_dir`, by the reference its case names.
 /// A case with no `[validation]` table has no checks.
 pub fn analyse(run_dir: &Path) -> Result<Vec<Check>, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    analyse_with(run_dir, &read_csv_snapshot)
+}
+
+/// [`analyse`], reading the snapshots with `read_snapshot` (the program passes one
+/// that reads a snapshot's Parquet table when the run wrote it).
+pub fn analyse_with(
+    run_dir: &Path,
+    read_snapshot: SnapshotReader,
+) -> Result<Vec<Check>, AcceptanceError> {
+    let rec = Record::open(run_dir, read_snapshot)?;
     let Ok(validation) = rec.spec("/validation").cloned() else {
         return Ok(Vec::new());
     };
@@ -230,7 +245,7 @@ fn open_gate(c: &mut Check, why: &str) {
 
 /// Sod: L1 density error against the exact Riemann solution (Toro 2009, ch. 4).
 pub fn sod_l1_error(run_dir: &Path) -> Result<f64, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     sod_error(&rec, &validation)
 }
@@ -337,7 +352,7 @@ fn piston(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceErro
 
 /// The plate's tip period (s) in a run and the thin-plate period it is compared with.
 pub fn plate_periods(run_dir: &Path) -> Result<(f64, f64), AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     plate_period_pair(&rec, &validation)
 }
@@ -399,7 +414,7 @@ fn plate(rec: &Record, validation: &Value) -> Result<Vec<Check>, AcceptanceError
 
 /// The breathing cylinder's measured period (s) and the Bessel-root reference.
 pub fn cylinder_periods(run_dir: &Path) -> Result<(f64, f64), AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     cylinder_period_pair(&rec, &validation)
 }
@@ -521,7 +536,7 @@ pub struct RodFragments {
 /// Fragments of the last snapshot of a tensile-rod run, with the Grady-Kipp reference
 /// from the run's own material (c_l at ρ0), Weibull k, m and strain rate 2 v0/L.
 pub fn rod_fragments(run_dir: &Path) -> Result<RodFragments, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     rod_fragment_stats(&rec, &validation)
 }
@@ -588,7 +603,7 @@ fn flaw_table(rec: &Record) -> Result<(Snapshot, f64, f64, f64), AcceptanceError
 /// flaws-per-node histogram against random assignment stopped at full coverage, and
 /// the total against the coupon-collector expectation N·H_N.
 pub fn flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64, f64), AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let (table, volume, k, m) = flaw_table(&rec)?;
     let node = rec.column(&table, "node")?;
     let thresholds = rec.column(&table, "threshold")?;
@@ -615,7 +630,7 @@ pub fn flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64, f64), Acceptanc
 /// thresholds against the truncated power law (ε/ε_max)^m, ε_max = (n_f/(k V_i))^(1/m)
 /// with V_i the mean node volume (a lattice: all equal), and (total, n_f · N).
 pub fn node_local_flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64), AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let (table, volume, k, m) = flaw_table(&rec)?;
     let thresholds = rec.column(&table, "threshold")?;
     let n_f = rec.spec_f64("/damage/flaws_per_node")?;
@@ -636,7 +651,7 @@ pub fn node_local_flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64), Acc
 pub fn failed_node_flaw_selectivity(
     run_dir: &Path,
 ) -> Result<Option<(f64, usize)>, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     failed_weak_fraction(&rec)
 }
 
@@ -740,7 +755,7 @@ pub fn sod_reference_profile(
     run_dir: &Path,
     xs: &[f64],
 ) -> Result<(f64, Vec<GasState>), AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     let gamma = rec
         .material_of_body(0)?
@@ -776,7 +791,7 @@ pub fn sod_reference_profile(
 pub fn piston_reference(
     run_dir: &Path,
 ) -> Result<(f64, crate::piston::PistonSolution), AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     let problem = piston_problem(&rec, &validation)?;
     let solution = problem
@@ -888,7 +903,7 @@ impl FlyerPlate {
 
 /// The flyer plate's VISAR trace (times, velocities) of the run in `run_dir`.
 pub fn flyer_plate_trace(run_dir: &Path) -> Result<(Vec<f64>, Vec<f64>), AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let probe = rec
         .spec("/validation/probe")?
         .as_str()
@@ -899,7 +914,7 @@ pub fn flyer_plate_trace(run_dir: &Path) -> Result<(Vec<f64>, Vec<f64>), Accepta
 
 /// The flyer-plate references and measurements of the run in `run_dir`.
 pub fn flyer_plate_analysis(run_dir: &Path) -> Result<FlyerPlate, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     flyer_analysis(&rec, &validation)
 }
@@ -1065,7 +1080,15 @@ pub struct DiskFragments {
 
 /// Fragments and octant statistics of the tensile-disk run in `run_dir`.
 pub fn disk_fragments(run_dir: &Path) -> Result<DiskFragments, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    disk_fragments_with(run_dir, &read_csv_snapshot)
+}
+
+/// [`disk_fragments`], reading the snapshots with `read_snapshot`.
+pub fn disk_fragments_with(
+    run_dir: &Path,
+    read_snapshot: SnapshotReader,
+) -> Result<DiskFragments, AcceptanceError> {
+    let rec = Record::open(run_dir, read_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     if validation.get("kind").and_then(Value::as_str) != Some("tensile_disk") {
         return Err(rec.missing("a tensile_disk validation block"));
@@ -1184,7 +1207,7 @@ fn tensile_disk(rec: &Record, validation: &Value) -> Result<Vec<Check>, Acceptan
     // No particle past either mirror, in any snapshot.
     let mut lowest = f64::INFINITY;
     for s in &rec.summary.snapshots {
-        let snap = read_snapshot(rec.dir.join(&s.file))?;
+        let snap = (rec.read_snapshot)(rec.dir, s)?;
         for c in ["x", "y"] {
             lowest = rec.column(&snap, c)?.iter().cloned().fold(lowest, f64::min);
         }
@@ -1248,7 +1271,7 @@ pub struct TaylorResult {
 
 /// Final shape of the Taylor-anvil run in `run_dir`.
 pub fn taylor_result(run_dir: &Path) -> Result<TaylorResult, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     taylor_stats(&rec, &validation)
 }
@@ -1407,7 +1430,15 @@ pub const TUBE_SHIFT_WINDOW: (f64, f64) = (-40e-6, 20e-6);
 
 /// Probe traces and fragments of the expanding-tube run in `run_dir`.
 pub fn tube_analysis(run_dir: &Path) -> Result<TubeAnalysis, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    tube_analysis_with(run_dir, &read_csv_snapshot)
+}
+
+/// [`tube_analysis`], reading the snapshots with `read_snapshot`.
+pub fn tube_analysis_with(
+    run_dir: &Path,
+    read_snapshot: SnapshotReader,
+) -> Result<TubeAnalysis, AcceptanceError> {
+    let rec = Record::open(run_dir, read_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     tube_stats(&rec, &validation)
 }
@@ -1613,7 +1644,7 @@ pub struct NohAnalysis {
 
 /// The Noh analysis of the run in `run_dir`.
 pub fn noh_analysis(run_dir: &Path) -> Result<NohAnalysis, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let validation = rec.spec("/validation")?.clone();
     noh_stats(&rec, &validation)
 }
@@ -1754,7 +1785,7 @@ pub fn nearest_neighbour_distances(x: &[f64], y: &[f64], reach: f64) -> Vec<f64>
 
 /// The clumping record of the run in `run_dir`.
 pub fn clumping_analysis(run_dir: &Path) -> Result<Clumping, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     clumping_stats(&rec)
 }
 
@@ -1830,7 +1861,7 @@ pub fn robustness_checks(
     run_dir: &Path,
     energy_tolerance: f64,
 ) -> Result<Vec<Check>, AcceptanceError> {
-    let rec = Record::open(run_dir)?;
+    let rec = Record::open(run_dir, &read_csv_snapshot)?;
     robustness_of(&rec, energy_tolerance)
 }
 

@@ -44,8 +44,8 @@ pub use plate::{
     plate_angular_frequency, plate_period,
 };
 pub use record::{
-    RecordError, RunSummary, Snapshot, SnapshotRef, TimeSeries, read_snapshot, read_summary,
-    read_time_series_csv,
+    RecordError, RunSummary, Snapshot, SnapshotReader, SnapshotRef, TimeSeries, read_csv_snapshot,
+    read_snapshot, read_summary, read_time_series_csv,
 };
 pub use riemann::{GasState, sample, sod_star};
 pub use weibull::{

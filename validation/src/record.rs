@@ -67,8 +67,47 @@ pub const HISTORY_COLUMNS: [&str; 8] = [
 pub struct SnapshotRef {
     /// Simulation time (s).
     pub time: f64,
-    /// CSV file, relative to the run directory.
+    /// The snapshot's table, relative to the run directory: the CSV file, or the
+    /// Parquet file when the run wrote no CSV.
     pub file: String,
+    /// The same table as Parquet (typed columns, the CSV's names), when written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parquet: Option<String>,
+    /// The snapshot as a VTK XML unstructured grid (`.vtu`), when written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vtk: Option<String>,
+}
+
+impl SnapshotRef {
+    /// A snapshot recorded as the CSV table `file` only.
+    pub fn csv(time: f64, file: impl Into<String>) -> Self {
+        SnapshotRef {
+            time,
+            file: file.into(),
+            parquet: None,
+            vtk: None,
+        }
+    }
+
+    /// Every file of the snapshot, the table first.
+    pub fn files(&self) -> Vec<&str> {
+        let mut files = vec![self.file.as_str()];
+        for f in [&self.parquet, &self.vtk].into_iter().flatten() {
+            if *f != self.file {
+                files.push(f);
+            }
+        }
+        files
+    }
+}
+
+/// Reads a snapshot of a run directory. The checks take one so that the program can
+/// read Parquet where the run wrote it; [`read_csv_snapshot`] reads the CSV table.
+pub type SnapshotReader<'r> = &'r dyn Fn(&Path, &SnapshotRef) -> Result<Snapshot, RecordError>;
+
+/// Reads the snapshot's table `file` in `run_dir` as CSV.
+pub fn read_csv_snapshot(run_dir: &Path, snapshot: &SnapshotRef) -> Result<Snapshot, RecordError> {
+    read_snapshot(run_dir.join(&snapshot.file))
 }
 
 /// `summary.json` of a run. Fields beyond the contract are kept in `extra`.
