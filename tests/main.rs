@@ -14,6 +14,7 @@ mod fuzz;
 mod hard_cases;
 mod ladder;
 mod nightly;
+mod output_formats;
 mod records;
 mod report;
 mod repository;
