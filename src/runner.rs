@@ -506,6 +506,8 @@ fn run_dim<const D: usize>(
         }
     }
     if spec.output.writes(OutputFormat::Vtk) {
+        // Also when the run stopped before its first snapshot: an empty series.
+        crate::snapshot::write_pvd(out_dir, &snapshots)?;
         files.push(crate::snapshot::PVD_FILE.into());
         extra.insert("vtk_series".into(), crate::snapshot::PVD_FILE.into());
     }

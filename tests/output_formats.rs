@@ -189,19 +189,12 @@ fn assert_formats_agree(dir: &Path, summary: &RunSummary, dimension: usize) {
                 assert_eq!(velocity[3 * i + k], v, "velocity {i} axis {k}");
             }
         }
-        let stress = vtu.field("deviatoric_stress", 9);
-        let (sxx, syy, sxy) = (col("sxx"), col("syy"), col("sxy"));
-        for i in 0..n {
-            let t = &stress[9 * i..9 * i + 9];
-            assert_eq!([t[0], t[4], t[1], t[3]], [sxx[i], syy[i], sxy[i], sxy[i]]);
-            assert_eq!(
-                t[8],
-                -(sxx[i] + syy[i]),
-                "S_zz completes the trace-free deviator"
-            );
-            assert_eq!([t[2], t[5], t[6], t[7]], [0.0; 4], "no out-of-plane shear");
+        if csv.column("sxx").is_some() {
+            assert_tensor_agrees(vtu.field("deviatoric_stress", 9), &csv, dimension);
         }
-        let tensor_or_vector = ["x", "y", "vx", "vy", "sxx", "syy", "sxy"];
+        let tensor_or_vector = [
+            "x", "y", "z", "vx", "vy", "vz", "sxx", "syy", "szz", "sxy", "sxz", "syz",
+        ];
         for name in csv
             .columns
             .iter()
@@ -212,10 +205,43 @@ fn assert_formats_agree(dir: &Path, summary: &RunSummary, dimension: usize) {
     }
 }
 
-/// The 2-D rod (with damage: the fragment column) and the (r, z) Taylor rod at their
-/// quick tiers, cut short, with three snapshots each in every format.
+/// The VTK tensor of every particle against the CSV's components: symmetric, the
+/// in-plane block the CSV's, the out-of-plane diagonal the trace-free completion
+/// (S_yy = S_zz = -S_xx/2 in 1-D, S_zz = -(S_xx + S_yy) in 2-D), no out-of-plane shear.
+fn assert_tensor_agrees(tensor: &[f64], csv: &Snapshot, dimension: usize) {
+    let names = [
+        ["sxx", "sxy", "sxz"],
+        ["sxy", "syy", "syz"],
+        ["sxz", "syz", "szz"],
+    ];
+    for i in 0..csv.n_rows() {
+        let t = &tensor[9 * i..9 * i + 9];
+        let s = |a: usize, b: usize| csv.column(names[a][b]).unwrap()[i];
+        let out_of_plane = match dimension {
+            1 => -0.5 * s(0, 0),
+            2 => -(s(0, 0) + s(1, 1)),
+            _ => f64::NAN,
+        };
+        for a in 0..3 {
+            for b in 0..3 {
+                let expected = if a < dimension && b < dimension {
+                    s(a, b)
+                } else if a == b {
+                    out_of_plane
+                } else {
+                    0.0
+                };
+                assert_eq!(t[3 * a + b], expected, "particle {i}: S[{a}][{b}]");
+            }
+        }
+    }
+}
+
+/// The 2-D rod (with damage: the fragment column), the (r, z) Taylor rod and the 1-D
+/// flyer plate at their quick tiers, cut short, with three snapshots each in every
+/// format.
 #[test]
-fn rod_and_taylor_snapshots_agree_in_csv_parquet_and_vtk() {
+fn rod_taylor_and_flyer_snapshots_agree_in_csv_parquet_and_vtk() {
     let (rod, rod_summary) = run(
         "tensile_rod",
         "rod",
@@ -246,6 +272,18 @@ fn rod_and_taylor_snapshots_agree_in_csv_parquet_and_vtk() {
     // In (r, z) the points are (r, z, 0): every x is a radius.
     let vtu = read_vtu(&taylor.join(taylor_summary.snapshots[2].vtk.as_ref().unwrap()));
     assert!(vtu.points.chunks(3).all(|p| p[0] >= 0.0 && p[2] == 0.0));
+
+    // 1-D with strength: the flyer plate, points (x, 0, 0), S_yy = S_zz = -S_xx/2.
+    let (flyer, flyer_summary) = run(
+        "flyer_plate",
+        "flyer",
+        &[
+            "time.end=0.4e-6",
+            "time.snapshots=[0.0, 0.2e-6]",
+            ALL_FORMATS,
+        ],
+    );
+    assert_formats_agree(&flyer, &flyer_summary, 1);
 }
 
 /// The checks read the Parquet tables where the run wrote them, and find what the CSV
