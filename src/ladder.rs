@@ -220,7 +220,9 @@ pub fn run_ladder(
 ) -> Result<Vec<LadderRow>, LadderError> {
     let mut rows = Vec::new();
     let name = load_case(path, None, &[])?.spec.case.name;
-    for rung in rungs(path, tier)? {
+    let rungs = rungs(path, tier)?;
+    let total = rungs.len();
+    for (k, rung) in rungs.into_iter().enumerate() {
         let case = load_case(path, None, &rung.overrides)?;
         let dir = out.join(&name).join(&rung.label);
         let outcome = run_case(
@@ -228,6 +230,8 @@ pub fn run_ladder(
             &dir,
             &RunOptions {
                 progress,
+                // The rung (its keys, sweep value and seed) and its place in the ladder.
+                label: Some(format!("[{}/{total}] {name} {}", k + 1, rung.label)),
                 ..Default::default()
             },
         )?;

@@ -41,6 +41,9 @@ enum Command {
         /// Checkpoint interval of each run (minutes).
         #[arg(long, default_value_t = 2.0)]
         checkpoint_minutes: f64,
+        /// No progress bar (there is none either when stderr is not a terminal).
+        #[arg(long)]
+        quiet: bool,
     },
     /// Run a case's convergence ladder (its [ladder] rungs, at both sweep values) and
     /// write out/<case>/ladder.csv, e.g. `shatter ladder tensile-rod --tier full`.
@@ -52,6 +55,9 @@ enum Command {
         /// Output directory (default out/ladder).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// No progress bar (there is none either when stderr is not a terminal).
+        #[arg(long)]
+        quiet: bool,
     },
     /// Run one case (a name from `shatter list` or a path to a case file).
     Run {
@@ -65,7 +71,7 @@ enum Command {
         /// Apply the case's tier overrides first (quick or full).
         #[arg(long)]
         tier: Option<String>,
-        /// No progress bar.
+        /// No progress bar (there is none either when stderr is not a terminal).
         #[arg(long)]
         quiet: bool,
         /// Write a checkpoint every N steps.
@@ -154,7 +160,12 @@ fn run(cli: Cli) -> ExitCode {
                 ExitCode::from(2)
             }
         },
-        Some(Command::Ladder { case, tier, out }) => {
+        Some(Command::Ladder {
+            case,
+            tier,
+            out,
+            quiet,
+        }) => {
             // `tensile-rod` and `tensile_rod` both name cases/tensile_rod.toml.
             let path = if std::path::Path::new(&case).exists() {
                 PathBuf::from(&case)
@@ -162,7 +173,7 @@ fn run(cli: Cli) -> ExitCode {
                 resolve_case_path(&case.replace('-', "_"))
             };
             let out = out.unwrap_or_else(|| PathBuf::from("out/ladder"));
-            match shatter::ladder::run_ladder(&path, &tier, &out, true) {
+            match shatter::ladder::run_ladder(&path, &tier, &out, !quiet) {
                 Ok(rows) => {
                     print!("{}", shatter::ladder::format_rows(&rows));
                     let dirs: Vec<PathBuf> = rows.iter().map(|r| r.dir.clone()).collect();
@@ -213,11 +224,12 @@ fn run(cli: Cli) -> ExitCode {
             cases,
             tier,
             checkpoint_minutes,
+            quiet,
         }) => {
             let options = shatter::nightly::NightlyOptions {
                 cases,
                 tier,
-                progress: true,
+                progress: !quiet,
                 checkpoint_minutes,
             };
             match shatter::nightly::run_nightly(&out, &options) {
@@ -291,6 +303,7 @@ fn run(cli: Cli) -> ExitCode {
                 &dir,
                 &RunOptions {
                     progress: !quiet,
+                    label: None,
                     checkpoint_every_steps: checkpoint_every,
                     checkpoint_every_minutes: checkpoint_minutes,
                     resume,

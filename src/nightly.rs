@@ -88,26 +88,37 @@ pub fn run_nightly(out: &Path, options: &NightlyOptions) -> Result<NightlyOutcom
     }
     let mut outcome = NightlyOutcome::default();
     let total = plan.len();
+    // Which run is next, one line each (also in a log when stderr is not a terminal);
+    // nothing under --quiet.
+    let say = |line: String| {
+        if options.progress {
+            eprintln!("{line}");
+        }
+    };
     for (k, (path, label, overrides, tier)) in plan.into_iter().enumerate() {
         let case = load_case(&path, tier.as_deref(), &overrides)?;
         let dir = out.join(&label);
         let identity = Identity::of(&case);
         if is_complete(&dir, &identity) {
-            eprintln!("[{}/{total}] {label}: done in an earlier call", k + 1);
+            say(format!(
+                "[{}/{total}] {label}: done in an earlier call",
+                k + 1
+            ));
             outcome.skipped += 1;
         } else {
             // A checkpoint of another case or build, or a damaged one, is not resumed:
             // the run starts afresh (the checkpoint is replaced at its first interval).
             let resume = match read_checkpoint(&dir, &identity) {
                 Ok(Some(_)) => {
-                    eprintln!("[{}/{total}] {label} (resuming)", k + 1);
+                    say(format!("[{}/{total}] {label} (resuming)", k + 1));
                     true
                 }
                 Ok(None) => {
-                    eprintln!("[{}/{total}] {label}", k + 1);
+                    say(format!("[{}/{total}] {label}", k + 1));
                     false
                 }
                 Err(refused) => {
+                    // A refused checkpoint is said even under --quiet.
                     eprintln!(
                         "[{}/{total}] {label} (run afresh: {} {})",
                         k + 1,
@@ -119,6 +130,7 @@ pub fn run_nightly(out: &Path, options: &NightlyOptions) -> Result<NightlyOutcom
             };
             let run_options = RunOptions {
                 progress: options.progress,
+                label: Some(format!("[{}/{total}] {label}", k + 1)),
                 checkpoint_every_steps: None,
                 checkpoint_every_minutes: Some(options.checkpoint_minutes),
                 resume,

@@ -43,7 +43,12 @@ pub struct RunOutcome {
 /// Options of one run.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
+    /// A progress bar on stderr (drawn only when stderr is a terminal): the label, the
+    /// simulated time, the fraction of the end time and the estimated time left.
     pub progress: bool,
+    /// What the bar calls the run (default: the case name), e.g. a ladder's
+    /// `[3/12] tensile_rod 200x50_v0=10_seed=2`.
+    pub label: Option<String>,
     /// Write `checkpoint.bin` every this many steps.
     pub checkpoint_every_steps: Option<u64>,
     /// ... and/or every this many minutes of wall time.
@@ -261,7 +266,12 @@ fn run_dim<const D: usize>(
                 .unwrap()
                 .progress_chars("=> "),
         );
-        b.set_prefix(spec.case.name.clone());
+        b.set_prefix(
+            options
+                .label
+                .clone()
+                .unwrap_or_else(|| spec.case.name.clone()),
+        );
         b
     } else {
         ProgressBar::hidden()

@@ -164,3 +164,38 @@ fn nightly_history_parquet_matches_csv_over_two_nights() {
     let page = report("report-csv");
     assert!(page.contains("read from history.csv"));
 }
+
+/// Progress goes to stderr only as lines when stderr is not a terminal: each run (here
+/// the rungs of Sod's ladder) as `[k/N] case/rung` as it starts, never a bar (no
+/// carriage returns or terminal escapes); under --quiet nothing at all.
+#[test]
+fn nightly_progress_is_lines_off_a_terminal_and_nothing_under_quiet() {
+    let stderr_of = |out: &Path, extra: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_shatter"))
+            .args(["nightly", "--case", "sod", "--tier", "quick", "--out"])
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        // Exit 1 is a finished nightly with a failed gate.
+        assert!(
+            matches!(o.status.code(), Some(0 | 1)),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let base = scratch("nightly-progress");
+    let lines = stderr_of(&base.join("plain"), &[]);
+    let runs: Vec<&str> = lines.lines().collect();
+    assert!(!runs.is_empty(), "one line per run");
+    for (k, line) in runs.iter().enumerate() {
+        let prefix = format!("[{}/{}] sod/", k + 1, runs.len());
+        assert!(line.starts_with(&prefix), "{line:?} starts with {prefix:?}");
+    }
+    assert!(
+        !lines.contains('\r') && !lines.contains('\u{1b}'),
+        "{lines:?}"
+    );
+    assert_eq!(stderr_of(&base.join("quiet"), &["--quiet"]), "");
+}
