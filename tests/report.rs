@@ -53,12 +53,21 @@ fn assert_page_complete(
 ) {
     let html = std::fs::read_to_string(&outcome.index).unwrap();
     let out = outcome.index.parent().unwrap();
-    let linked = img_sources(&html);
     let drawn: Vec<String> = outcome
         .images
         .iter()
         .map(|f| f.path.strip_prefix(out).unwrap().display().to_string())
         .collect();
+    // The lead section shows again figures drawn further down: each must be one of
+    // them; the rest of the page links every figure drawn, once, in order.
+    let (lead, rest) = match html.find("<h2 id=\"sec-1\">Headline results</h2>") {
+        Some(_) => html.split_at(html.find("<h2 id=\"sec-2\">").unwrap_or(html.len())),
+        None => ("", html.as_str()),
+    };
+    for shown in img_sources(lead) {
+        assert!(drawn.contains(&shown), "lead figure {shown} is drawn nowhere");
+    }
+    let linked = img_sources(rest);
     assert_eq!(linked, drawn, "page links differ from the figures drawn");
     let mut pngs: Vec<String> = std::fs::read_dir(out)
         .unwrap()
@@ -223,6 +232,47 @@ fn chromium_dump_dom(chromium: &Path, page: &Path, profile: &Path, limit: Durati
     reader.join().unwrap()
 }
 
+/// A headless Chromium screenshot of the first screen (1280 x 1000 px) of `page` into
+/// `png`, stopped after `limit`; whether the file was written.
+fn chromium_first_screen(
+    chromium: &Path,
+    page: &Path,
+    profile: &Path,
+    png: &Path,
+    limit: Duration,
+) -> bool {
+    let mut child = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            "--window-size=1280,1000",
+            "--virtual-time-budget=10000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--screenshot={}", png.display()))
+        .arg(format!("file://{}", page.display()))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("chromium starts");
+    let started = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::fs::metadata(png).is_ok_and(|m| m.len() > 0)
+}
+
 /// The page in a real browser: a copy with a script that counts the images that
 /// decoded (naturalWidth > 0) into the title, dumped by headless Chromium. Under CI
 /// (`CI=true`, where .ci/run installs Chromium) a missing browser fails the test;
@@ -362,8 +412,35 @@ fn report_of_quick_suite_and_its_check_table() {
     ] {
         assert!(names.iter().any(|n| n == expected), "no {expected}");
     }
-    // The intact-material map exists once some particle is damaged past 0.5.
+    // The page leads with the answers: its first section, under the verdict and
+    // above the provenance and the check tables, shows the headline figures the
+    // quick suite draws (fragment size against resolution, the tube over the data).
     let html = std::fs::read_to_string(&outcome.index).unwrap();
+    let lead = html
+        .find("<h2 id=\"sec-1\">Headline results</h2>")
+        .expect("the report opens with its headline results");
+    let provenance = html.find("<table class=\"provenance\">").expect("provenance");
+    let checks = html.find(">Checks</h2>").expect("the check tables");
+    assert!(lead < provenance && provenance < checks, "lead, provenance, checks");
+    for headline in [
+        "tensile_rod_fragment_size_against_resolution.png",
+        "expanding_tube_visar_experiment.png",
+    ] {
+        let at = html.find(&format!("<img src=\"{headline}\"")).expect(headline);
+        assert!(at < provenance, "{headline} is not in the lead section");
+    }
+    // The first screen as a reader sees it, kept beside the report.
+    if let Some(chromium) = find_chromium() {
+        let png = out.join("report").join("first_screen.png");
+        let profile = scratch("report-first-screen-profile");
+        assert!(
+            chromium_first_screen(&chromium, &outcome.index, &profile, &png, Duration::from_secs(120)),
+            "no screenshot of the first screen"
+        );
+        use std::io::Write;
+        let _ = writeln!(std::io::stderr().lock(), "first screen: {}", png.display());
+    }
+    // The intact-material map exists once some particle is damaged past 0.5.
     assert_ne!(
         names.iter().any(|n| n == "tensile_rod_map_intact.png"),
         html.contains("tensile_rod: no particle has reached damage"),
