@@ -116,7 +116,7 @@ fn slow_rod_fragment_length_holds_grady_kipp_over_rungs_and_seeds() {
 /// 100x25 and 1.47 ± 0.04 cm (0.53 L_GK) at 200x50; seed 1 at 400x100 gives 1.67 cm
 /// (0.60 L_GK), the count still falling.
 #[test]
-#[ignore = "open: the rod at 100 m/s breaks into twice Grady-Kipp's count (20 cm/n = 0.50, 0.53, 0.60 L_GK at 100x25, 200x50, 400x100) with every growth law, coupling and flaw volume measured; docs/fragmentation-study.md"]
+#[ignore = "open: the rod at 100 m/s breaks into up to twice Grady-Kipp's count (20 cm/n = 0.50, 0.53 L_GK at 100x25, 200x50 over seeds 1-3; 0.66 ± 0.03 at 400x100) with every growth law, coupling and flaw volume measured; docs/fragmentation-study.md"]
 fn fast_rod_fragment_length_holds_grady_kipp_over_rungs_and_seeds() {
     let (table, ok) = judge(&rod_ladder_at(100.0));
     assert!(ok, "rod at 100 m/s against Grady-Kipp:\n{table}");
