@@ -576,14 +576,17 @@ struct Ctx {
 
 /// The headline claims of the project, in the order the report leads with them, and
 /// the figure file that shows each: fragment size against resolution beside
-/// Grady-Kipp, the expanding tube's probes over the experiment, the Taylor rods'
-/// length against Johnson & Cook over the ladder, and error against CPU time.
+/// Grady-Kipp, the expanding tube's probes over the experiment, the Taylor rods
+/// against Johnson & Cook (the length over a ladder, or one rod's outline), and error
+/// against CPU time.
 fn headline_rank(file: &str) -> Option<usize> {
     if file.ends_with("_fragment_size_against_resolution.png") {
         Some(0)
     } else if file.ends_with("_visar_experiment.png") {
         Some(1)
-    } else if file.starts_with("taylor") && file.contains("final_length") {
+    } else if file.starts_with("taylor")
+        && (file.contains("final_length") || file.ends_with("_outline_against_johnson_cook.png"))
+    {
         Some(2)
     } else if file.ends_with("_work_precision.png") {
         Some(3)
@@ -682,6 +685,7 @@ fn run_section(page: &mut Report, ctx: &mut Ctx, run: &Run) {
     match spec_ptr(s, "/validation/kind").and_then(Value::as_str) {
         Some("flyer_plate") => visar_overlay(page, ctx, run, tu),
         Some("expanding_tube") => tube_visar_overlay(page, ctx, run),
+        Some("taylor_anvil") if s.dimension == 2 => taylor_outline(page, ctx, run, s),
         _ => {}
     }
     fragments(page, ctx, run, s, tu);
@@ -1436,6 +1440,97 @@ fn tube_visar_overlay(page: &mut Report, ctx: &mut Ctx, run: &Run) {
              each simulated trace moved by its best shift. {}.",
             run.label,
             notes.join("; ")
+        ),
+        |p| line_chart(p, &spec, &series),
+    );
+}
+
+/// The (r, z) Taylor rod's final outline against Johnson & Cook's recovered rod at the
+/// same speed: the largest radius of the nodes in each one-spacing band of height
+/// above the wall (plus half a spacing, the nodes' distance inside the surface), the
+/// initial rod dashed, and the measured final length and impact-face radius as
+/// markers (validation's `taylor_result` gives the run's own two numbers).
+fn taylor_outline(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
+    let Ok(t) = shatter_validation::acceptance::taylor_result(&run.dir) else {
+        return;
+    };
+    let (Some(last), Some(spacing), Some(wall)) = (
+        s.snapshots.last(),
+        extra_f64(s, "spacing"),
+        spec_ptr(s, "/validation/wall").and_then(Value::as_f64),
+    ) else {
+        return;
+    };
+    let Ok(snap) = read_recorded(&run.dir, last) else {
+        return;
+    };
+    let (Some(r), Some(z)) = (snap.column("x"), snap.column("y")) else {
+        return;
+    };
+    let bands = ((t.final_length / spacing).ceil() as usize).max(1);
+    let mut outer = vec![f64::NAN; bands];
+    for (&r, &z) in r.iter().zip(z) {
+        let k = (((z - wall) / spacing).floor().max(0.0) as usize).min(bands - 1);
+        if outer[k].is_nan() || r > outer[k] {
+            outer[k] = r;
+        }
+    }
+    let (mut radius, mut height) = (Vec::new(), Vec::new());
+    for (k, &r) in outer.iter().enumerate().filter(|(_, r)| r.is_finite()) {
+        radius.push((r + 0.5 * spacing) * 1e3);
+        height.push((k as f64 + 0.5) * spacing * 1e3);
+    }
+    let r0 = 0.5 * shatter_validation::taylor::ROD_DIAMETER * 1e3;
+    let l0 = shatter_validation::taylor::ROD_LENGTH * 1e3;
+    let initial = ([r0, r0], [0.0, l0]);
+    let mut series = vec![
+        Series::line(
+            format!("run, {} m/s", fmt_sig(t.impact_speed, 3)),
+            &radius,
+            &height,
+        ),
+        Series::new("initial rod", &initial.0, &initial.1, SeriesStyle::Dashed),
+    ];
+    let measured = t.shot.as_ref().map(|shot| {
+        (
+            [0.5 * shot.final_face_diameter * 1e3, 0.0],
+            [0.0, shot.final_length * 1e3],
+        )
+    });
+    if let Some((mr, mz)) = &measured {
+        series.push(Series::markers(
+            "Johnson & Cook (1983): face radius, final length",
+            mr,
+            mz,
+        ));
+    }
+    let spec = ChartSpec::new(
+        format!("{}: final outline against Johnson & Cook", run.label),
+        "radius r (mm)",
+        "height above the wall z (mm)",
+    )
+    .size(800, 900);
+    let against = match &t.shot {
+        Some(shot) => format!(
+            " Johnson & Cook's rod at this speed: length {} mm, face diameter {} mm; the \
+             run's {} mm ({:+.1} %) and {} mm ({:+.1} %).",
+            fmt_sig(shot.final_length * 1e3, 4),
+            fmt_sig(shot.final_face_diameter * 1e3, 4),
+            fmt_sig(t.final_length * 1e3, 4),
+            100.0 * (t.final_length / shot.final_length - 1.0),
+            fmt_sig(t.final_face_diameter * 1e3, 4),
+            100.0 * (t.final_face_diameter / shot.final_face_diameter - 1.0),
+        ),
+        None => " No Johnson & Cook rod at this speed.".to_string(),
+    };
+    ctx.figure(
+        page,
+        spec.size,
+        format!("{}_outline_against_johnson_cook.png", run.label),
+        format!(
+            "{}: the rod's outline at the end (the largest radius in each band of one \
+             spacing above the wall, plus half a spacing), the initial rod dashed.{against}",
+            run.label
         ),
         |p| line_chart(p, &spec, &series),
     );
