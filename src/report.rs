@@ -1751,7 +1751,10 @@ fn crack_direction_map(
         .filter(|(_, d)| **d >= 1.0)
         .map(|(id, _)| *id as u64)
         .collect();
-    let failed: Vec<bool> = ids.iter().map(|id| failed_ids.contains(&(*id as u64))).collect();
+    let failed: Vec<bool> = ids
+        .iter()
+        .map(|id| failed_ids.contains(&(*id as u64)))
+        .collect();
     if !failed.iter().any(|&f| f) {
         return;
     }

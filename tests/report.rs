@@ -65,7 +65,10 @@ fn assert_page_complete(
         None => ("", html.as_str()),
     };
     for shown in img_sources(lead) {
-        assert!(drawn.contains(&shown), "lead figure {shown} is drawn nowhere");
+        assert!(
+            drawn.contains(&shown),
+            "lead figure {shown} is drawn nowhere"
+        );
     }
     let linked = img_sources(rest);
     assert_eq!(linked, drawn, "page links differ from the figures drawn");
@@ -419,14 +422,21 @@ fn report_of_quick_suite_and_its_check_table() {
     let lead = html
         .find("<h2 id=\"sec-1\">Headline results</h2>")
         .expect("the report opens with its headline results");
-    let provenance = html.find("<table class=\"provenance\">").expect("provenance");
+    let provenance = html
+        .find("<table class=\"provenance\">")
+        .expect("provenance");
     let checks = html.find(">Checks</h2>").expect("the check tables");
-    assert!(lead < provenance && provenance < checks, "lead, provenance, checks");
+    assert!(
+        lead < provenance && provenance < checks,
+        "lead, provenance, checks"
+    );
     for headline in [
         "tensile_rod_fragment_size_against_resolution.png",
         "expanding_tube_visar_experiment.png",
     ] {
-        let at = html.find(&format!("<img src=\"{headline}\"")).expect(headline);
+        let at = html
+            .find(&format!("<img src=\"{headline}\""))
+            .expect(headline);
         assert!(at < provenance, "{headline} is not in the lead section");
     }
     // The first screen as a reader sees it, kept beside the report.
@@ -434,7 +444,13 @@ fn report_of_quick_suite_and_its_check_table() {
         let png = out.join("report").join("first_screen.png");
         let profile = scratch("report-first-screen-profile");
         assert!(
-            chromium_first_screen(&chromium, &outcome.index, &profile, &png, Duration::from_secs(120)),
+            chromium_first_screen(
+                &chromium,
+                &outcome.index,
+                &profile,
+                &png,
+                Duration::from_secs(120)
+            ),
             "no screenshot of the first screen"
         );
         use std::io::Write;

@@ -214,7 +214,11 @@ impl Report {
         lead.extend(
             figures
                 .into_iter()
-                .map(|(caption, path, link)| Block::Image { caption, path, link }),
+                .map(|(caption, path, link)| Block::Image {
+                    caption,
+                    path,
+                    link,
+                }),
         );
         self.blocks.splice(0..0, lead);
         self
@@ -584,11 +588,7 @@ mod tests {
         r.lead_with(
             "Headline results",
             "answers first",
-            vec![(
-                "fragments".into(),
-                "rod.png".into(),
-                Some("Run rod".into()),
-            )],
+            vec![("fragments".into(), "rod.png".into(), Some("Run rod".into()))],
         );
         let html = r.to_html();
         let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("{s} missing"));

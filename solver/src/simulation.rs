@@ -3,9 +3,9 @@
 
 use crate::boundary::{self, Ghost};
 use crate::geometry::Geometry;
-use crate::neighbours::{find_neighbours_with_skin_into, NeighbourList};
+use crate::neighbours::{NeighbourList, find_neighbours_with_skin_into};
 use crate::physics::{
-    self, hydro, stress, viscosity, Derivative, PairView, Physics, Response, TimeStepVote,
+    self, Derivative, PairView, Physics, Response, TimeStepVote, hydro, stress, viscosity,
 };
 use crate::scene::{DensityUpdate, Scene};
 use crate::state::ParticleState;

@@ -1215,7 +1215,9 @@ fn disk_cracks(
     last: &Snapshot,
     spacing: f64,
 ) -> Result<crate::cracks::CrackOrientation, AcceptanceError> {
-    let first = rec.snapshot(rec.summary.snapshots.len().saturating_sub(1))?.1;
+    let first = rec
+        .snapshot(rec.summary.snapshots.len().saturating_sub(1))?
+        .1;
     let (x, y, ids) = (
         rec.column(&first, "x")?,
         rec.column(&first, "y")?,
@@ -1228,7 +1230,10 @@ fn disk_cracks(
         .filter(|(_, d)| **d >= 1.0)
         .map(|(id, _)| *id as u64)
         .collect();
-    let failed: Vec<bool> = ids.iter().map(|id| failed_ids.contains(&(*id as u64))).collect();
+    let failed: Vec<bool> = ids
+        .iter()
+        .map(|id| failed_ids.contains(&(*id as u64)))
+        .collect();
     Ok(crate::cracks::crack_orientation(
         x,
         y,

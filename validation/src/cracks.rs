@@ -86,8 +86,8 @@ pub fn crack_directions(
             }
             let axis = 0.5 * (2.0 * sxy).atan2(sxx - syy);
             let (rx, ry) = (x[i] - centre.0, y[i] - centre.1);
-            let along = (axis.cos() * rx + axis.sin() * ry).abs()
-                / rx.hypot(ry).max(f64::MIN_POSITIVE);
+            let along =
+                (axis.cos() * rx + axis.sin() * ry).abs() / rx.hypot(ry).max(f64::MIN_POSITIVE);
             if along >= std::f64::consts::FRAC_1_SQRT_2 {
                 CrackDirection::Radial
             } else {
