@@ -1745,20 +1745,17 @@ fn crack_direction_map(
     ) else {
         return;
     };
-    let failed_ids: std::collections::HashSet<u64> = last_ids
-        .iter()
-        .zip(damage)
-        .filter(|(_, d)| **d >= 1.0)
-        .map(|(id, _)| *id as u64)
-        .collect();
-    let failed: Vec<bool> = ids
-        .iter()
-        .map(|id| failed_ids.contains(&(*id as u64)))
-        .collect();
+    let failed = shatter_validation::cracks::failed_by_id(ids, last_ids, damage);
     if !failed.iter().any(|&f| f) {
         return;
     }
-    let directions = crack_directions(x, y, &failed, (0.0, 0.0), 2.01 * spacing);
+    let directions = crack_directions(
+        x,
+        y,
+        &failed,
+        (0.0, 0.0),
+        shatter_validation::cracks::NEIGHBOURHOOD_SPACINGS * spacing,
+    );
     let values: Vec<f64> = directions
         .iter()
         .map(|k| match k {
@@ -1794,6 +1791,27 @@ fn crack_direction_map(
     );
 }
 
+/// `bins` logarithmic bins spanning [lo, hi] (0 < lo < hi), widened by 1e-9 at each
+/// end so the extremes fall inside: their bins + 1 edges.
+fn log_bin_edges(lo: f64, hi: f64, bins: usize) -> Vec<f64> {
+    let (a, b) = (lo * (1.0 - 1e-9), hi * (1.0 + 1e-9));
+    (0..=bins)
+        .map(|i| a * (b / a).powf(i as f64 / bins as f64))
+        .collect()
+}
+
+/// How many of `values` fall in each bin of `edges` (the outermost bins take what
+/// lies beyond them).
+fn bin_counts(values: &[f64], edges: &[f64]) -> Vec<f64> {
+    let bins = edges.len() - 1;
+    let mut counts = vec![0.0; bins];
+    for &t in values {
+        let i = edges.partition_point(|e| *e <= t).saturating_sub(1);
+        counts[i.min(bins - 1)] += 1.0;
+    }
+    counts
+}
+
 fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
     let Some(file) = extra_str(s, "flaws") else {
         return;
@@ -1818,16 +1836,8 @@ fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
     if let (Some(k), Some(m), Some(v)) = (k, m, volume) {
         let (lo, hi) = range(thresholds);
         if lo > 0.0 && hi > lo {
-            let bins = 24;
-            let (a, b) = (lo * (1.0 - 1e-9), hi * (1.0 + 1e-9));
-            let edges: Vec<f64> = (0..=bins)
-                .map(|i| a * (b / a).powf(i as f64 / bins as f64))
-                .collect();
-            let mut counts = vec![0.0; bins];
-            for &t in thresholds {
-                let i = edges.partition_point(|e| *e <= t).saturating_sub(1);
-                counts[i.min(bins - 1)] += 1.0;
-            }
+            let edges = log_bin_edges(lo, hi, 24);
+            let counts = bin_counts(thresholds, &edges);
             let law = |e: f64| k * v * e.powf(m);
             let expected: Vec<f64> = edges
                 .windows(2)
@@ -1944,11 +1954,7 @@ fn failed_node_thresholds(
     node: &[f64],
     thresholds: &[f64],
 ) {
-    let mut weakest: std::collections::BTreeMap<u64, f64> = Default::default();
-    for (&i, &t) in node.iter().zip(thresholds) {
-        let w = weakest.entry(i as u64).or_insert(f64::INFINITY);
-        *w = w.min(t);
-    }
+    let weakest = shatter_validation::weibull::weakest_flaw_per_node(node, thresholds);
     let Some(last) = s.snapshots.last() else {
         return;
     };
@@ -1958,33 +1964,16 @@ fn failed_node_thresholds(
     let (Some(ids), Some(damage)) = (snap.column("id"), snap.column("damage")) else {
         return;
     };
-    let failed: Vec<f64> = ids
-        .iter()
-        .zip(damage)
-        .filter(|(_, d)| **d >= 1.0)
-        .filter_map(|(id, _)| weakest.get(&(*id as u64)).copied())
-        .collect();
+    let failed = shatter_validation::weibull::weakest_flaws_of_failed(ids, damage, &weakest);
     let all: Vec<f64> = weakest.values().copied().collect();
     let (lo, hi) = range(&all);
     if failed.is_empty() || lo <= 0.0 || hi <= lo {
         return;
     }
-    let bins = 20;
-    let (a, b) = (lo * (1.0 - 1e-9), hi * (1.0 + 1e-9));
-    let edges: Vec<f64> = (0..=bins)
-        .map(|i| a * (b / a).powf(i as f64 / bins as f64))
-        .collect();
-    let histogram = |values: &[f64]| {
-        let mut counts = vec![0.0; bins];
-        for &t in values {
-            let i = edges.partition_point(|e| *e <= t).saturating_sub(1);
-            counts[i.min(bins - 1)] += 1.0;
-        }
-        counts
-    };
-    let observed = histogram(&failed);
+    let edges = log_bin_edges(lo, hi, 20);
+    let observed = bin_counts(&failed, &edges);
     let scale = failed.len() as f64 / all.len() as f64;
-    let expected: Vec<f64> = histogram(&all).iter().map(|c| c * scale).collect();
+    let expected: Vec<f64> = bin_counts(&all, &edges).iter().map(|c| c * scale).collect();
     let spec = ChartSpec::new(
         format!("{}: weakest flaw of the failed nodes", run.label),
         "weakest activation threshold of a node ε (–)",

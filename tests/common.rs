@@ -16,6 +16,17 @@ pub fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// Asserts that a `shatter` process ran to its end: exit 0, or 1 when the run finished
+/// and a gate failed (a cut-short or coarse run may fail its gates; its record is whole).
+/// Shows the process's stderr otherwise.
+pub fn assert_finished(o: &std::process::Output) {
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 /// The case file `cases/<name>.toml`.
 pub fn case_file(name: &str) -> PathBuf {
     root().join("cases").join(format!("{name}.toml"))

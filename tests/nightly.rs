@@ -178,11 +178,7 @@ fn nightly_progress_is_lines_off_a_terminal_and_nothing_under_quiet() {
             .output()
             .unwrap();
         // Exit 1 is a finished nightly with a failed gate.
-        assert!(
-            matches!(o.status.code(), Some(0 | 1)),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        crate::common::assert_finished(&o);
         String::from_utf8_lossy(&o.stderr).to_string()
     };
     let base = scratch("nightly-progress");

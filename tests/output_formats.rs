@@ -298,7 +298,8 @@ fn checks_from_parquet_equal_checks_from_csv() {
     let from_csv = shatter_validation::acceptance::analyse(&dir).unwrap();
     let from_parquet = shatter::analysis::check_run(&dir).unwrap();
     assert!(!from_csv.is_empty());
-    // Compared as text: a report check's tolerance is NaN.
+    // Compared through their Debug text: a report check's tolerance is NaN, unequal to
+    // itself under ==.
     let text = |c: &[shatter_validation::Check]| format!("{c:?}");
     assert_eq!(text(&from_csv), text(&from_parquet));
     let last = summary.snapshots.last().unwrap();
@@ -379,11 +380,7 @@ fn a_resumed_run_writes_every_format_byte_identical() {
         .output()
         .unwrap();
     // Exit 1 is a finished run whose gates failed (the rod cut short is unbroken).
-    assert!(
-        matches!(o.status.code(), Some(0 | 1)),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    crate::common::assert_finished(&o);
     let straight = base.join("straight");
     let o = shatter()
         .args(["--threads", "1"])
@@ -393,11 +390,7 @@ fn a_resumed_run_writes_every_format_byte_identical() {
         .output()
         .unwrap();
     // Exit 1 is a finished run whose gates failed (the rod cut short is unbroken).
-    assert!(
-        matches!(o.status.code(), Some(0 | 1)),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    crate::common::assert_finished(&o);
     let summary = read_summary(&straight).unwrap();
     let files: Vec<String> = shatter_validation::manifest::recorded_manifest(&summary)
         .unwrap()

@@ -63,11 +63,7 @@ fn contents(dir: &Path, except: &[&str]) -> Vec<(PathBuf, Vec<u8>)> {
 /// the rod run straight through (in `base/straight`).
 fn resume_ends_like_the_straight_run(base: &Path, out: &Path) {
     let o = rod(out, &["--resume"]).output().unwrap();
-    assert!(
-        matches!(o.status.code(), Some(0 | 1)),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    crate::common::assert_finished(&o);
     let straight = base.join("straight");
     let s = rod(&straight, &[]).output().unwrap();
     assert!(matches!(s.status.code(), Some(0 | 1)));
@@ -375,11 +371,7 @@ fn the_nightly_redoes_a_run_of_another_case_or_a_damaged_one() {
         .output()
         .unwrap();
     // Exit 1: the bound of the 800-node run fails at 400 nodes; the record is whole.
-    assert!(
-        matches!(o.status.code(), Some(0 | 1)),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    crate::common::assert_finished(&o);
     let snap = out.join("sod/1600/snapshot_000.csv");
     let bytes = std::fs::read(&snap).unwrap();
     std::fs::write(&snap, &bytes[..bytes.len() - 10]).unwrap();

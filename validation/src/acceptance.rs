@@ -659,12 +659,7 @@ fn failed_weak_fraction(rec: &Record) -> Result<Option<(f64, usize)>, Acceptance
     let table = read_time_series_csv(rec.dir.join("flaws.csv"))?;
     let nodes = rec.column(&table, "node")?;
     let thresholds = rec.column(&table, "threshold")?;
-    // Each node's weakest flaw, by id.
-    let mut weakest: std::collections::BTreeMap<u64, f64> = std::collections::BTreeMap::new();
-    for (&n, &t) in nodes.iter().zip(thresholds) {
-        let e = weakest.entry(n as u64).or_insert(f64::INFINITY);
-        *e = e.min(t);
-    }
+    let weakest = crate::weibull::weakest_flaw_per_node(nodes, thresholds);
     let mut all: Vec<f64> = weakest.values().copied().collect();
     if all.is_empty() {
         return Ok(None);
@@ -672,14 +667,11 @@ fn failed_weak_fraction(rec: &Record) -> Result<Option<(f64, usize)>, Acceptance
     all.sort_by(f64::total_cmp);
     let median = all[all.len() / 2];
     let (_, snap) = rec.snapshot(0)?;
-    let ids = rec.column(&snap, "id")?;
-    let damage = rec.column(&snap, "damage")?;
-    let failed: Vec<f64> = ids
-        .iter()
-        .zip(damage)
-        .filter(|(_, d)| **d >= 1.0)
-        .filter_map(|(id, _)| weakest.get(&(*id as u64)).copied())
-        .collect();
+    let failed = crate::weibull::weakest_flaws_of_failed(
+        rec.column(&snap, "id")?,
+        rec.column(&snap, "damage")?,
+        &weakest,
+    );
     if failed.is_empty() {
         return Ok(None);
     }
@@ -1223,23 +1215,14 @@ fn disk_cracks(
         rec.column(&first, "y")?,
         rec.column(&first, "id")?,
     );
-    let failed_ids: std::collections::HashSet<u64> = rec
-        .column(last, "id")?
-        .iter()
-        .zip(rec.column(last, "damage")?)
-        .filter(|(_, d)| **d >= 1.0)
-        .map(|(id, _)| *id as u64)
-        .collect();
-    let failed: Vec<bool> = ids
-        .iter()
-        .map(|id| failed_ids.contains(&(*id as u64)))
-        .collect();
+    let failed =
+        crate::cracks::failed_by_id(ids, rec.column(last, "id")?, rec.column(last, "damage")?);
     Ok(crate::cracks::crack_orientation(
         x,
         y,
         &failed,
         (0.0, 0.0),
-        2.01 * spacing,
+        crate::cracks::NEIGHBOURHOOD_SPACINGS * spacing,
     ))
 }
 

@@ -20,6 +20,10 @@ pub struct CrackOrientation {
     pub radial_fraction: f64,
 }
 
+/// The neighbourhood radius, in lattice spacings, the checks and the report use: the
+/// nearest two rings of lattice neighbours.
+pub const NEIGHBOURHOOD_SPACINGS: f64 = 2.01;
+
 /// Elongation the failed neighbourhood must show to have a direction: the larger
 /// principal second moment at least this many times the smaller.
 const LINE_ASPECT: f64 = 2.0;
@@ -36,6 +40,21 @@ pub enum CrackDirection {
     Radial,
     /// Failed on a crack more than 45° from the radius (round the centre).
     Hoop,
+}
+
+/// Which nodes of a reference snapshot (its `ids`) have failed (D = 1) in a later one
+/// (its `later_ids` and `later_damage`): the same node by id, whatever order the
+/// snapshots list them in.
+pub fn failed_by_id(ids: &[f64], later_ids: &[f64], later_damage: &[f64]) -> Vec<bool> {
+    let failed: std::collections::HashSet<u64> = later_ids
+        .iter()
+        .zip(later_damage)
+        .filter(|(_, d)| **d >= 1.0)
+        .map(|(id, _)| *id as u64)
+        .collect();
+    ids.iter()
+        .map(|id| failed.contains(&(*id as u64)))
+        .collect()
 }
 
 /// The crack direction at every node: failed nodes (`failed[i]`) at reference

@@ -209,6 +209,34 @@ pub fn coupon_collector_expected_total(n: usize) -> f64 {
     n as f64 * (1..=n).rev().map(|i| 1.0 / i as f64).sum::<f64>()
 }
 
+/// Each node's weakest flaw (its lowest activation strain), by node id, from the
+/// `node` and `threshold` columns of a run's flaw table.
+pub fn weakest_flaw_per_node(
+    nodes: &[f64],
+    thresholds: &[f64],
+) -> std::collections::BTreeMap<u64, f64> {
+    let mut weakest = std::collections::BTreeMap::new();
+    for (&n, &t) in nodes.iter().zip(thresholds) {
+        let e = weakest.entry(n as u64).or_insert(f64::INFINITY);
+        *e = f64::min(*e, t);
+    }
+    weakest
+}
+
+/// The weakest flaws of the nodes failed (D = 1) in a snapshot's `id` and `damage`
+/// columns, in snapshot order; nodes without flaws are left out.
+pub fn weakest_flaws_of_failed(
+    ids: &[f64],
+    damage: &[f64],
+    weakest: &std::collections::BTreeMap<u64, f64>,
+) -> Vec<f64> {
+    ids.iter()
+        .zip(damage)
+        .filter(|(_, d)| **d >= 1.0)
+        .filter_map(|(id, _)| weakest.get(&(*id as u64)).copied())
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
