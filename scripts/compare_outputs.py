@@ -9,7 +9,8 @@ byte-identical, except summary.json, which is compared as JSON without what diff
 between two runs of the same case on the same build by nature: wall-clock timings and
 speeds, the thread count, the commit, and absolute paths (case_file, reference data
 paths); and case.toml, which records the reference data by absolute path, is compared
-with those paths cut to their file names. With --ignore-checks the `checks` list is left out too (for a change that
+with those paths cut to their file names (and its manifest entry by name only, its
+size and checksum following the paths). With --ignore-checks the `checks` list is left out too (for a change that
 re-classifies or re-words checks but must not move the physics).
 
 Exit 0 when the trees agree, 1 with one line per difference otherwise, 2 on bad
@@ -53,6 +54,13 @@ def summary_view(path, ignore_checks):
         data.pop(key, None)
     if ignore_checks:
         data.pop("checks", None)
+    # case.toml records the reference data by absolute path, so its size and checksum
+    # in the manifest follow the checkout's location; the file itself is compared with
+    # the paths cut (below).
+    for entry in data.get("manifest", []):
+        if isinstance(entry, dict) and entry.get("file") == "case.toml":
+            entry.pop("bytes", None)
+            entry.pop("crc32", None)
     return strip_paths(data)
 
 

@@ -2,7 +2,7 @@
 
 use crate::io::WriteError;
 use crate::runner::write_summary;
-use shatter_validation::acceptance::{AcceptanceError, analyse_with};
+use shatter_validation::verification::{AcceptanceError, analyse_with};
 use shatter_validation::{Check, read_summary};
 use std::path::Path;
 

@@ -366,7 +366,7 @@ pub fn identity_of_record(dir: &Path) -> Option<Identity> {
         format: FORMAT_VERSION,
         commit: summary.git_commit.clone(),
         case,
-        materials: summary.extra.get("materials").cloned().unwrap_or_default(),
+        materials: serde_json::to_value(&summary.materials).unwrap_or_default(),
     })
 }
 

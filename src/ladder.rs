@@ -3,9 +3,10 @@
 
 use crate::analysis::check_run;
 use crate::io::WriteError;
+use crate::load::load_case;
 use crate::runner::{RunError, RunOptions, run_case};
 use crate::table::{Cells, FloatFormat, Table};
-use shatter_cases::{CaseError, load_case};
+use shatter_cases::CaseError;
 use shatter_validation::Check;
 use std::path::{Path, PathBuf};
 
@@ -240,7 +241,7 @@ pub fn run_ladder(
             Err(e) => (Vec::new(), Some(e.to_string())),
         };
         let mut figures = Vec::new();
-        if let Ok(f) = shatter_validation::acceptance::rod_fragments(&dir) {
+        if let Ok(f) = shatter_validation::verification::rod_fragments(&dir) {
             figures.push(("breaks".into(), f.breaks as f64));
             figures.push(("pieces".into(), f.pieces as f64));
             figures.push(("length_over_pieces".into(), f.length_over_pieces));

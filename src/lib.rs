@@ -2,6 +2,8 @@
 //! references, and runs the quick suite. The command line is in `main.rs`; this
 //! library is what the acceptance tests drive.
 //!
+//! * [`load`]: a case file → a [`shatter_cases::LoadedCase`] checked whole (its scene
+//!   by the cases crate, its `[validation]` table by the verification case it names);
 //! * [`runner`]: one case → solver run → the record (snapshots, histories, fragments,
 //!   flaws, summary.json, checkpoints and resume);
 //! * [`integrity`], [`lock`], [`io`]: checksummed records, the run-folder lock, atomic
@@ -19,6 +21,7 @@ pub mod analysis;
 pub mod integrity;
 pub mod io;
 pub mod ladder;
+pub mod load;
 pub mod lock;
 pub mod nightly;
 pub mod report;

@@ -2,10 +2,10 @@
 
 use clap::{Parser, Subcommand};
 use shatter::analysis::check_run;
+use shatter::load::load_case;
 use shatter::report::write_report;
 use shatter::runner::{RunOptions, run_case};
 use shatter::suite::{catalogue, format_table, load_catalogue, resolve_case_path, run_suite};
-use shatter_cases::load_case;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

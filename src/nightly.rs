@@ -5,10 +5,11 @@ use crate::analysis::check_run;
 use crate::integrity::{CHECKPOINT_FILE, Identity, identity_of_record, read_checkpoint};
 use crate::io::WriteError;
 use crate::ladder::rungs;
+use crate::load::load_case;
 use crate::runner::{RunOptions, git_commit, run_case};
 use crate::suite::catalogue;
 use crate::table::{Cells, FloatFormat, Table, TableError, f64_column, read_parquet, str_column};
-use shatter_cases::{CaseError, load_case};
+use shatter_cases::CaseError;
 use std::path::{Path, PathBuf};
 
 /// Which cases and tier a nightly runs.
@@ -50,7 +51,7 @@ fn is_complete(dir: &Path, identity: &Identity) -> bool {
     let same_case = identity_of_record(dir)
         .is_some_and(|recorded| recorded.differences(identity, false).is_empty());
     let completed = shatter_validation::read_summary(dir).is_ok_and(|s| {
-        s.extra.get("outcome").and_then(|o| o.as_str()) == Some("completed")
+        s.completed()
             && !dir.join(CHECKPOINT_FILE).exists()
             && shatter_validation::verify_record(dir, &s).is_ok()
     });
@@ -298,13 +299,7 @@ pub fn append_history(
             summary.particle_steps_per_second / summary.threads.max(1) as f64,
         );
         metric("n_particles", summary.n_particles as f64);
-        if let Some(e) = summary
-            .extra
-            .get("energy")
-            .and_then(|e| e["relative_error"].as_f64())
-        {
-            metric("energy_relative_error", e);
-        }
+        metric("energy_relative_error", summary.energy.relative_error);
         for c in &summary.checks {
             metric(&c.name, c.value);
         }

@@ -11,13 +11,14 @@
 
 use crate::runner::git_commit;
 use crate::snapshot::read_recorded;
-use serde_json::Value;
+use shatter_cases::spec::{GeometryName, SeedingName};
 use shatter_reports::{
     ChartSpec, CheckRow, Colormap, FieldMap, LegendPosition, LengthUnit, Report, ReportError,
     Scale, Series, SeriesStyle, convergence_plot, fmt_sig, histogram_with_expectation, line_chart,
     loglog_cumulative_mass, render_field_map, work_precision,
 };
-use shatter_validation::acceptance::{
+use shatter_validation::Outcome;
+use shatter_validation::verification::{
     analyse_with, disk_fragments_with, piston_reference, rod_fragments, sod_reference_profile,
     tube_analysis_with,
 };
@@ -120,10 +121,7 @@ pub fn write_report_with_history(
                 dir.file_name()
                     .map_or("run".to_string(), |n| n.to_string_lossy().to_string())
             },
-            |s| match extra_str(s, "variant") {
-                Some(v) => format!("{}_{v}", s.case),
-                None => s.case.clone(),
-            },
+            |s| s.label(),
         );
         let base = sanitize(&base);
         let mut label = base.clone();
@@ -290,23 +288,8 @@ fn sanitize(s: &str) -> String {
         .collect()
 }
 
-fn extra_f64(s: &RunSummary, key: &str) -> Option<f64> {
-    s.extra.get(key).and_then(Value::as_f64)
-}
-
-fn extra_str<'a>(s: &'a RunSummary, key: &str) -> Option<&'a str> {
-    s.extra.get(key).and_then(Value::as_str)
-}
-
-fn spec_ptr<'a>(s: &'a RunSummary, pointer: &str) -> Option<&'a Value> {
-    s.extra.get("case_spec").and_then(|c| c.pointer(pointer))
-}
-
 fn energy_error(s: &RunSummary) -> Option<f64> {
-    s.extra
-        .get("energy")
-        .and_then(|e| e.get("relative_error"))
-        .and_then(Value::as_f64)
+    Some(s.energy.relative_error)
 }
 
 fn run_row(r: &Run) -> Vec<String> {
@@ -319,15 +302,15 @@ fn run_row(r: &Run) -> Vec<String> {
         ));
         return row;
     };
-    let per_core = extra_f64(s, "particle_steps_per_second_per_core")
-        .unwrap_or(s.particle_steps_per_second / s.threads.max(1) as f64);
-    let outcome = match extra_str(s, "outcome") {
-        Some("failed") => format!(
+    let per_core = s.particle_steps_per_second_per_core;
+    let outcome = match s.outcome {
+        Outcome::Failed => format!(
             "failed: {}",
-            extra_str(s, "error").unwrap_or("stopped by the stability monitor")
+            s.error
+                .as_deref()
+                .unwrap_or("stopped by the stability monitor")
         ),
-        Some(o) => o.to_string(),
-        None => "unknown".into(),
+        Outcome::Completed => "completed".into(),
     };
     vec![
         r.label.clone(),
@@ -393,7 +376,7 @@ fn provenance(page: &mut Report, runs: &[Run]) {
                 format!("case file, {}", r.label),
                 format!(
                     "{} (as run, after tier and --set: {})",
-                    extra_str(s, "case_file").unwrap_or("unknown"),
+                    s.case_file,
                     r.dir.join("case.toml").display()
                 ),
             );
@@ -642,12 +625,11 @@ fn run_section(page: &mut Report, ctx: &mut Ctx, run: &Run) {
         ));
         return;
     };
-    if let Some(d) = spec_ptr(s, "/case/description").and_then(Value::as_str) {
-        let verifies = spec_ptr(s, "/case/verifies")
-            .and_then(Value::as_str)
-            .unwrap_or("");
-        page.text(format!("{d}. Verifies: {verifies}."));
-    }
+    let info = &s.case_spec.case;
+    page.text(format!(
+        "{}. Verifies: {}.",
+        info.description, info.verifies
+    ));
     if let Some(d) = &run.damaged {
         page.text(format!(
             "The record is incomplete: {d}. The run's verdict is a failing bound \
@@ -663,9 +645,7 @@ fn run_section(page: &mut Report, ctx: &mut Ctx, run: &Run) {
         &parameter_rows(run, s),
     );
 
-    let t_end = extra_f64(s, "end_time")
-        .or_else(|| spec_ptr(s, "/time/end").and_then(Value::as_f64))
-        .unwrap_or(1.0);
+    let t_end = s.end_time;
     let tu = time_unit(t_end);
     let last = s.snapshots.last().cloned();
     match &last {
@@ -682,7 +662,7 @@ fn run_section(page: &mut Report, ctx: &mut Ctx, run: &Run) {
         None => ctx.note_skip(page, format!("{}: the record has no snapshot.", run.label)),
     }
     histories(page, ctx, run, s, tu);
-    match spec_ptr(s, "/validation/kind").and_then(Value::as_str) {
+    match s.validation_kind() {
         Some("flyer_plate") => visar_overlay(page, ctx, run, tu),
         Some("expanding_tube") => tube_visar_overlay(page, ctx, run),
         Some("taylor_anvil") if s.dimension == 2 => taylor_outline(page, ctx, run, s),
@@ -698,67 +678,48 @@ fn parameter_rows(run: &Run, s: &RunSummary) -> Vec<Vec<String>> {
     put("case", s.case.clone());
     put("dimension", format!("{}-D", s.dimension));
     put("particles", s.n_particles.to_string());
-    if let Some(dx) = extra_f64(s, "spacing") {
-        put("particle spacing Δx (m)", fmt_sig(dx, 4));
-    }
-    if let Some(h) = spec_ptr(s, "/numerics/h_over_spacing").and_then(Value::as_f64) {
-        put("h / Δx", fmt_sig(h, 3));
-    }
-    if let Some(n) = extra_f64(s, "mean_neighbours") {
-        put("mean neighbours", fmt_sig(n, 3));
-    }
-    if let Some(t) = extra_f64(s, "end_time") {
-        put("end time (s)", fmt_sig(t, 4));
-    }
-    if let Some(t) = extra_f64(s, "time_reached") {
-        put("time reached (s)", fmt_sig(t, 4));
-    }
+    put("particle spacing Δx (m)", fmt_sig(s.spacing, 4));
+    put("h / Δx", fmt_sig(s.case_spec.numerics.h_over_spacing, 3));
+    put("mean neighbours", fmt_sig(s.mean_neighbours, 3));
+    put("end time (s)", fmt_sig(s.end_time, 4));
+    put("time reached (s)", fmt_sig(s.time_reached, 4));
     put("time steps", s.steps.to_string());
-    if let Some(dt) = extra_f64(s, "initial_dt") {
-        put("initial time step (s)", fmt_sig(dt, 3));
-    }
-    if let Some(p) = s.extra.get("packages").and_then(Value::as_array) {
-        put(
-            "physics packages",
-            p.iter()
-                .filter_map(Value::as_str)
-                .collect::<Vec<_>>()
-                .join(", "),
-        );
-    }
-    if let Some(m) = s.extra.get("materials").and_then(Value::as_object) {
-        put(
-            "materials",
-            m.iter()
-                .map(|(k, v)| {
-                    let src = v.get("source").and_then(Value::as_str).unwrap_or("");
-                    if src.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{k} ({src})")
-                    }
-                })
-                .collect::<Vec<_>>()
-                .join("; "),
-        );
-    }
-    if let Some(e) = s.extra.get("energy") {
-        let g = |k: &str| e.get(k).and_then(Value::as_f64);
-        if let (Some(e0), Some(e1), Some(w)) =
-            (g("initial_total"), g("final_total"), g("boundary_work"))
-        {
-            let unit = energy_unit(s.dimension);
-            put(
-                &format!("energy E(0), E(end), boundary work ({unit})"),
-                format!("{}, {}, {}", fmt_sig(e0, 6), fmt_sig(e1, 6), fmt_sig(w, 6)),
-            );
-        }
-    }
-    put("wall time (s)", fmt_sig(s.wall_seconds, 3));
+    put("initial time step (s)", fmt_sig(s.initial_dt, 3));
     put(
-        "case file",
-        extra_str(s, "case_file").unwrap_or("unknown").to_string(),
+        "physics packages",
+        s.packages
+            .iter()
+            .filter_map(|p| serde_json::to_value(p).ok()?.as_str().map(str::to_string))
+            .collect::<Vec<_>>()
+            .join(", "),
     );
+    put(
+        "materials",
+        s.materials
+            .iter()
+            .map(|(k, v)| {
+                if v.source.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{k} ({})", v.source)
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+    );
+    let e = &s.energy;
+    let unit = energy_unit(s.dimension);
+    put(
+        &format!("energy E(0), E(end), boundary work ({unit})"),
+        format!(
+            "{}, {}, {}",
+            fmt_sig(e.initial_total, 6),
+            fmt_sig(e.final_total, 6),
+            fmt_sig(e.boundary_work, 6)
+        ),
+    );
+    put("wall time (s)", fmt_sig(s.wall_seconds, 3));
+    put("case file", s.case_file.clone());
     put("record", run.dir.display().to_string());
     rows
 }
@@ -774,7 +735,7 @@ fn energy_unit(dim: u32) -> &'static str {
 /// Mass per particle's unit: per unit area (1-D), per unit depth (plane 2-D), kg
 /// (3-D and axisymmetric rings).
 fn mass_unit_of(s: &RunSummary) -> &'static str {
-    if spec_ptr(s, "/case/geometry").and_then(Value::as_str) == Some("axisymmetric") {
+    if s.case_spec.case.geometry == GeometryName::Axisymmetric {
         "kg"
     } else {
         mass_unit(s.dimension)
@@ -799,7 +760,7 @@ struct Reference1d {
 }
 
 fn reference_1d(run: &Run, s: &RunSummary, grid: &[f64]) -> Option<Result<Reference1d, String>> {
-    let kind = spec_ptr(s, "/validation/kind").and_then(Value::as_str)?;
+    let kind = s.validation_kind()?;
     match kind {
         "sod" => Some(
             sod_reference_profile(&run.dir, grid)
@@ -992,7 +953,7 @@ fn field_maps_2d(
     let width = if aspect > 1.2 { 800 } else { 1000 };
     // Squares 6 % larger than the initial spacing, so that a stretched lattice does
     // not show rounding gaps between columns; an open crack is wider than that.
-    let spacing = extra_f64(s, "spacing").map(|d| 1.06 * d);
+    let spacing = Some(1.06 * s.spacing);
     let not_to_scale = if slender {
         " Vertical axis stretched (not to scale)."
     } else {
@@ -1145,8 +1106,7 @@ fn field_maps_2d(
             let intact = mask.iter().filter(|m| **m).count();
             // The disk, as in the talk: radial velocity and damage of the intact
             // material; elsewhere the axial velocity.
-            let disk =
-                spec_ptr(s, "/validation/kind").and_then(Value::as_str) == Some("tensile_disk");
+            let disk = s.validation_kind() == Some("tensile_disk");
             let radial: Vec<f64>;
             let fields: Vec<(&str, &str, &[f64], Colormap)> = if disk {
                 let vy = snap.column("vy").unwrap_or(vx);
@@ -1202,7 +1162,7 @@ fn field_maps_2d(
 }
 
 fn histories(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&str, f64)) {
-    let file = extra_str(s, "history").unwrap_or("history.csv");
+    let file = s.history.as_str();
     let h = match shatter_validation::read_time_series_csv(run.dir.join(file)) {
         Ok(h) => h,
         Err(e) => {
@@ -1214,11 +1174,7 @@ fn histories(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
     let ts = scaled(time, tu.1);
     let x_label = format!("time t ({})", tu.0);
     let eu = energy_unit(s.dimension);
-    let e0 = s
-        .extra
-        .get("energy")
-        .and_then(|e| e.get("initial_total"))
-        .and_then(Value::as_f64);
+    let e0 = Some(s.energy.initial_total);
     let cols = ["kinetic", "internal", "boundary_work", "total"];
     if cols.iter().all(|c| h.column(c).is_some()) {
         let kin = h.column("kinetic").unwrap();
@@ -1272,7 +1228,7 @@ fn histories(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
         if abs.iter().all(|e| *e == 0.0) {
             page.text("The energy error is exactly 0 at every recorded time.");
         } else {
-            let tol = spec_ptr(s, "/validation/energy_tolerance").and_then(Value::as_f64);
+            let tol = s.validation_number("energy_tolerance");
             let tol_line: Vec<f64> = ts.iter().map(|_| tol.unwrap_or(f64::NAN)).collect();
             let mut series = vec![Series::line("|E(t) − E(0) − W(t)| / E_scale", &ts, &abs)];
             if tol.is_some() {
@@ -1451,13 +1407,13 @@ fn tube_visar_overlay(page: &mut Report, ctx: &mut Ctx, run: &Run) {
 /// initial rod dashed, and the measured final length and impact-face radius as
 /// markers (validation's `taylor_result` gives the run's own two numbers).
 fn taylor_outline(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
-    let Ok(t) = shatter_validation::acceptance::taylor_result(&run.dir) else {
+    let Ok(t) = shatter_validation::verification::taylor_result(&run.dir) else {
         return;
     };
     let (Some(last), Some(spacing), Some(wall)) = (
         s.snapshots.last(),
-        extra_f64(s, "spacing"),
-        spec_ptr(s, "/validation/wall").and_then(Value::as_f64),
+        Some(s.spacing),
+        s.validation_number("wall"),
     ) else {
         return;
     };
@@ -1538,8 +1494,8 @@ fn taylor_outline(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
 
 fn visar_overlay(page: &mut Report, ctx: &mut Ctx, run: &Run, tu: (&str, f64)) {
     let (Ok(f), Ok((t, v))) = (
-        shatter_validation::acceptance::flyer_plate_analysis(&run.dir),
-        shatter_validation::acceptance::flyer_plate_trace(&run.dir),
+        shatter_validation::verification::flyer_plate_analysis(&run.dir),
+        shatter_validation::verification::flyer_plate_trace(&run.dir),
     ) else {
         return;
     };
@@ -1620,7 +1576,7 @@ fn fragments(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary, tu: (&
     let mut caption_extra = String::new();
     let marker = match rod_fragments(&run.dir) {
         Ok(f) => {
-            let rod_length = spec_ptr(s, "/validation/rod_length").and_then(Value::as_f64);
+            let rod_length = s.validation_number("rod_length");
             let total_mass = s
                 .snapshots
                 .last()
@@ -1723,7 +1679,7 @@ fn crack_direction_map(
     ctx: &mut Ctx,
     run: &Run,
     s: &RunSummary,
-    d: &shatter_validation::acceptance::DiskFragments,
+    d: &shatter_validation::verification::DiskFragments,
 ) {
     use shatter_validation::cracks::{CrackDirection, crack_directions};
     let (Some(first), Some(last)) = (s.snapshots.first(), s.snapshots.last()) else {
@@ -1741,7 +1697,7 @@ fn crack_direction_map(
         first.column("id"),
         last.column("id"),
         last.column("damage"),
-        extra_f64(s, "spacing"),
+        Some(s.spacing),
     ) else {
         return;
     };
@@ -1813,7 +1769,7 @@ fn bin_counts(values: &[f64], edges: &[f64]) -> Vec<f64> {
 }
 
 fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
-    let Some(file) = extra_str(s, "flaws") else {
+    let Some(file) = &s.flaws else {
         return;
     };
     let table = match shatter_validation::read_time_series_csv(run.dir.join(file)) {
@@ -1830,9 +1786,10 @@ fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
         );
         return;
     };
-    let k = spec_ptr(s, "/damage/weibull_k").and_then(Value::as_f64);
-    let m = spec_ptr(s, "/damage/weibull_m").and_then(Value::as_f64);
-    let volume = extra_f64(s, "flaw_volume");
+    let damage = s.case_spec.damage.as_ref();
+    let k = damage.map(|d| d.weibull_k);
+    let m = damage.map(|d| d.weibull_m);
+    let volume = s.flaw_volume;
     if let (Some(k), Some(m), Some(v)) = (k, m, volume) {
         let (lo, hi) = range(thresholds);
         if lo > 0.0 && hi > lo {
@@ -1887,7 +1844,11 @@ fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary) {
     }
     // Node-local seeding gives every node exactly flaws_per_node flaws; the Benz-Asphaug
     // sequence a zero-truncated Poisson count.
-    let node_local = spec_ptr(s, "/damage/seeding").and_then(Value::as_str) == Some("node_local");
+    let node_local = s
+        .case_spec
+        .damage
+        .as_ref()
+        .is_some_and(|d| d.seeding == SeedingName::NodeLocal);
     let mut expected = if node_local {
         let mut e = vec![0.0; max_count + 1];
         e[max_count] = n_nodes as f64;
@@ -2006,8 +1967,8 @@ fn stability_table(page: &mut Report, runs: &[Run]) {
         .iter()
         .filter_map(|r| {
             let s = r.summary.as_ref()?;
-            let m = s.extra.get("monitor")?;
-            let spacing = extra_f64(s, "spacing").unwrap_or(f64::NAN);
+            let m = &s.monitor;
+            let spacing = s.spacing;
             let min_pair = shatter_validation::read_time_series_csv(r.dir.join("history.csv"))
                 .ok()
                 .and_then(|h| {
@@ -2015,12 +1976,12 @@ fn stability_table(page: &mut Report, runs: &[Run]) {
                         .map(|c| c.iter().cloned().fold(f64::INFINITY, f64::min))
                 })
                 .unwrap_or(f64::NAN);
-            let warnings = m["warnings"].as_array().map_or(0, |w| w.len());
+            let warnings = m.warnings.len();
             Some(vec![
                 r.label.clone(),
-                m["outcome"].as_str().unwrap_or("?").to_string(),
-                fmt_sig(m["min_dt_over_initial"].as_f64().unwrap_or(f64::NAN), 3),
-                fmt_sig(m["max_energy_error"].as_f64().unwrap_or(f64::NAN), 3),
+                m.outcome.clone(),
+                fmt_sig(m.min_dt_over_initial, 3),
+                fmt_sig(m.max_energy_error, 3),
                 fmt_sig(min_pair / spacing, 3),
                 warnings.to_string(),
             ])
@@ -2067,12 +2028,18 @@ fn check_error(c: &Check) -> Option<f64> {
 /// case at two sweep values are two problems, each with its own convergence; each seed
 /// is its own ladder (the fragment-size section gives their statistics).
 fn sweep_label(s: &RunSummary) -> String {
+    let ladder = s.case_spec.ladder.as_ref();
+    let keys = [
+        ladder
+            .and_then(|l| l.sweep.as_ref())
+            .map(|w| w.key.as_str()),
+        ladder
+            .and_then(|l| l.seeds.as_ref())
+            .map(|w| w.key.as_str()),
+    ];
     let mut parts = Vec::new();
-    for pointer in ["/ladder/sweep/key", "/ladder/seeds/key"] {
-        let Some(key) = spec_ptr(s, pointer).and_then(Value::as_str) else {
-            continue;
-        };
-        if let Some(v) = spec_ptr(s, &format!("/{}", key.replace('.', "/"))) {
+    for key in keys.into_iter().flatten() {
+        if let Some(v) = s.case_value(key) {
             parts.push(format!("{}={v}", key.rsplit('.').next().unwrap_or(key)));
         }
     }
@@ -2093,11 +2060,8 @@ fn fragment_size_section(page: &mut Report, ctx: &mut Ctx, runs: &[Run]) {
         if s.case != "tensile_rod" {
             continue;
         }
-        let (Ok(f), Some(v0), Some(dx)) = (
-            rod_fragments(&r.dir),
-            spec_ptr(s, "/loading/v0").and_then(Value::as_f64),
-            extra_f64(s, "spacing"),
-        ) else {
+        let (Ok(f), Some(v0), Some(dx)) = (rod_fragments(&r.dir), s.loading_v0(), Some(s.spacing))
+        else {
             continue;
         };
         let ratio = f.length_over_pieces / f.expected_size;
@@ -2220,7 +2184,7 @@ fn convergence_groups(runs: &[Run]) -> Vec<ConvergenceGroup<'_>> {
                 .collect();
             let mut spacings: Vec<f64> = group
                 .iter()
-                .filter_map(|r| extra_f64(r.summary.as_ref()?, "spacing"))
+                .filter_map(|r| Some(r.summary.as_ref()?.spacing))
                 .collect();
             spacings.sort_by(f64::total_cmp);
             spacings.dedup();
@@ -2250,7 +2214,7 @@ fn extrapolation_row(group: &ConvergenceGroup, name: &str) -> Option<Vec<String>
         .iter()
         .filter_map(|r| {
             let c = r.checks.iter().find(|c| c.name == name)?;
-            let h = extra_f64(r.summary.as_ref()?, "spacing")?;
+            let h = r.summary.as_ref()?.spacing;
             (c.value.is_finite()).then_some((h, c.value, c.reference))
         })
         .collect();
@@ -2401,7 +2365,7 @@ fn convergence_sections(page: &mut Report, ctx: &mut Ctx, runs: &[Run]) {
                 .filter_map(|r| {
                     let s = r.summary.as_ref()?;
                     let e = check_error(r.checks.iter().find(|c| c.name == name)?)?;
-                    Some((extra_f64(s, "spacing")?, e, s.wall_seconds, r.label.clone()))
+                    Some((s.spacing, e, s.wall_seconds, r.label.clone()))
                 })
                 .filter(|p| p.1 > 0.0 && p.1.is_finite())
                 .collect();
@@ -2530,21 +2494,21 @@ mod tests {
 
     /// A Taylor-like run: final length f(h) at spacing h and impact speed v0.
     fn run(v0: f64, h: f64, length: f64) -> Run {
-        let summary: RunSummary = serde_json::from_value(serde_json::json!({
-            "case": "taylor_anvil",
-            "dimension": 2,
-            "n_particles": 1,
-            "steps": 1,
-            "wall_seconds": 1.0,
-            "particle_steps_per_second": 1.0,
-            "threads": 1,
-            "spacing": h,
-            "case_spec": {
-                "loading": { "v0": v0 },
-                "ladder": { "keys": ["resolution.nx"], "sweep": { "key": "loading.v0" } }
-            }
-        }))
-        .unwrap();
+        let mut summary = RunSummary::example();
+        summary.case = "taylor_anvil".into();
+        summary.dimension = 2;
+        summary.spacing = h;
+        summary.case_spec.loading = Some(shatter_cases::spec::LoadingSpec::Uniform {
+            v0,
+            direction: vec![0.0, -1.0],
+        });
+        summary.case_spec.ladder = Some(
+            toml::from_str(
+                "keys = [\"resolution.nx\"]\nquick = []\nfull = []\n\
+                 sweep = { key = \"loading.v0\", values = [] }\n",
+            )
+            .unwrap(),
+        );
         Run {
             dir: PathBuf::new(),
             label: format!("{h}_v0={v0}"),

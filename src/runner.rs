@@ -9,7 +9,9 @@ use shatter_cases::spec::{OutputFormat, PackageName, ProbeComponentName};
 use shatter_solver::Vector;
 use shatter_solver::probe::{Probe, ProbeComponent};
 use shatter_solver::{Simulation, SolverError};
-use shatter_validation::{RunSummary, SnapshotRef};
+use shatter_validation::{
+    EnergyRecord, MonitorRecord, MonitorWarningRecord, Outcome, RunSummary, SnapshotRef,
+};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -427,82 +429,6 @@ fn run_dim<const D: usize>(
     let pss = n as f64 * sim.step as f64 / wall.max(1e-9);
     let e = sim.energy();
     let scale = energy_scale(e0, e.boundary_work, max_kinetic);
-    let mut extra = serde_json::Map::new();
-    let mut put = |k: &str, v: serde_json::Value| {
-        extra.insert(k.to_string(), v);
-    };
-    if let Some(v) = &case.variant {
-        // The quick-suite variant this run is: readers label it `<case>_<variant>`.
-        put("variant", v.clone().into());
-    }
-    put(
-        "outcome",
-        (if failure.is_some() {
-            "failed"
-        } else {
-            "completed"
-        })
-        .into(),
-    );
-    put("error", failure.as_ref().map(|f| f.to_string()).into());
-    put("time_reached", sim.time.into());
-    put(
-        "monitor",
-        serde_json::json!({
-            "outcome": failure.as_ref().map_or("completed", |f| f.kind()),
-            "min_dt_over_initial": min_dt / sim.initial_dt,
-            "max_energy_error": max_energy_error,
-            "warnings": sim.warnings.iter().map(|w| serde_json::json!({"kind": w.kind, "first": w.first, "count": w.count})).collect::<Vec<_>>(),
-            "density_clamps": sim.density_clamps,
-        }),
-    );
-    put("end_time", t_end.into());
-    put(
-        "particle_steps_per_second_per_core",
-        (pss / threads as f64).into(),
-    );
-    put("mean_neighbours", sim.mean_neighbours().into());
-    put("initial_dt", sim.initial_dt.into());
-    put("spacing", shatter_cases::build::base_spacing(spec).0.into());
-    put("history", "history.csv".into());
-    if let Some(f) = &last_fragments {
-        put("fragments", f.as_str().into());
-    }
-    if let Some((volume, count)) = flaw_record {
-        put("flaw_volume", volume.into());
-        put("n_flaws", count.into());
-        put("flaws", "flaws.csv".into());
-    }
-    put(
-        "energy",
-        serde_json::json!({
-            "initial_total": e0,
-            "final_total": e.total(),
-            "kinetic": e.kinetic,
-            "internal": e.internal,
-            "boundary_work": e.boundary_work,
-            "scale": scale,
-            "relative_error": (e.total() - e0 - e.boundary_work) / scale,
-        }),
-    );
-    put(
-        "packages",
-        serde_json::to_value(&spec.physics.packages).unwrap_or_default(),
-    );
-    put("case_spec", serde_json::to_value(spec).unwrap_or_default());
-    put(
-        "materials",
-        serde_json::to_value(&case.materials).unwrap_or_default(),
-    );
-    put("case_file", case.path.display().to_string().into());
-    // The numbers the case's [validation] table states (e.g. the flyer plate's
-    // `impact_velocity`) also at the top level, never over a field recorded above.
-    for (k, v) in spec.validation.iter().flatten() {
-        let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
-        if let (Some(x), false) = (x, extra.contains_key(k)) {
-            extra.insert(k.clone(), x.into());
-        }
-    }
     // Every file of the record with its size and checksum, read back from disk
     // (summary.json itself, holding the list, is not in it).
     let mut files = vec!["case.toml".to_string()];
@@ -515,19 +441,28 @@ fn run_dim<const D: usize>(
             files.push(fragments_file(k));
         }
     }
-    if spec.output.writes(OutputFormat::Vtk) {
+    let vtk_series = if spec.output.writes(OutputFormat::Vtk) {
         // Also when the run stopped before its first snapshot: an empty series.
         crate::snapshot::write_pvd(out_dir, &snapshots)?;
         files.push(crate::snapshot::PVD_FILE.into());
-        extra.insert("vtk_series".into(), crate::snapshot::PVD_FILE.into());
-    }
+        Some(crate::snapshot::PVD_FILE.to_string())
+    } else {
+        None
+    };
     files.push("history.csv".into());
     files.extend(probes.iter().map(|p| format!("visar_{}.csv", p.name)));
     let manifest = shatter_validation::manifest::manifest_of(out_dir, &files)?;
-    extra.insert(
-        "manifest".into(),
-        serde_json::to_value(&manifest).unwrap_or_default(),
-    );
+    // The numbers the case's [validation] table states (e.g. the flyer plate's
+    // `impact_velocity`) also at the top level.
+    let stated = spec
+        .validation
+        .iter()
+        .flatten()
+        .filter_map(|(k, v)| {
+            let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64))?;
+            Some((k.clone(), x))
+        })
+        .collect();
     let summary = RunSummary {
         case: spec.case.name.clone(),
         dimension: D as u32,
@@ -539,7 +474,58 @@ fn run_dim<const D: usize>(
         git_commit: git_commit(),
         snapshots,
         checks: Vec::new(),
-        extra,
+        case_file: case.path.display().to_string(),
+        case_spec: spec.clone(),
+        end_time: t_end,
+        energy: EnergyRecord {
+            initial_total: e0,
+            final_total: e.total(),
+            kinetic: e.kinetic,
+            internal: e.internal,
+            boundary_work: e.boundary_work,
+            scale,
+            relative_error: (e.total() - e0 - e.boundary_work) / scale,
+        },
+        error: failure.as_ref().map(|f| f.to_string()),
+        flaw_volume: flaw_record.map(|(volume, _)| volume),
+        flaws: flaw_record.map(|_| "flaws.csv".to_string()),
+        fragments: last_fragments.clone(),
+        history: "history.csv".into(),
+        initial_dt: sim.initial_dt,
+        manifest,
+        materials: case.materials.clone(),
+        mean_neighbours: sim.mean_neighbours(),
+        monitor: MonitorRecord {
+            outcome: failure
+                .as_ref()
+                .map_or("completed", |f| f.kind())
+                .to_string(),
+            min_dt_over_initial: min_dt / sim.initial_dt,
+            max_energy_error,
+            warnings: sim
+                .warnings
+                .iter()
+                .map(|w| MonitorWarningRecord {
+                    kind: w.kind.to_string(),
+                    first: w.first.clone(),
+                    count: w.count,
+                })
+                .collect(),
+            density_clamps: sim.density_clamps,
+        },
+        n_flaws: flaw_record.map(|(_, count)| count as u64),
+        outcome: if failure.is_some() {
+            Outcome::Failed
+        } else {
+            Outcome::Completed
+        },
+        packages: spec.physics.packages.clone(),
+        particle_steps_per_second_per_core: pss / threads as f64,
+        spacing: shatter_cases::build::base_spacing(spec).0,
+        time_reached: sim.time,
+        variant: case.variant.clone(),
+        vtk_series,
+        stated,
     };
     write_summary(out_dir, &summary)?;
     drop(lock);

@@ -1,8 +1,9 @@
 //! The case catalogue and the quick suite: every verification case at its quick tier.
 
 use crate::analysis::check_run;
+use crate::load::{load_case, load_variant};
 use crate::runner::{RunOptions, run_case};
-use shatter_cases::{CaseError, LoadedCase, default_case_dir, load_case, load_variant};
+use shatter_cases::{CaseError, LoadedCase, default_case_dir};
 use shatter_validation::Check;
 use std::path::{Path, PathBuf};
 

@@ -3,7 +3,7 @@
 
 use crate::common::{assert_passed, case_file, check};
 use crate::verification::run_quick;
-use shatter_cases::load_case;
+use shatter::load::load_case;
 
 /// Lowest radial mode of a free cylinder at 20 nodes across the radius: period within
 /// 3 % of the root of x J0(x) = (1-2ν)/(1-ν) J1(x) (measured -0.21 %; -0.33 % at 10

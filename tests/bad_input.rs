@@ -99,10 +99,10 @@ fn refuse_flags(snapshot: &str, args: &[&str], names: Names) -> String {
 
 #[test]
 fn the_base_of_the_bad_cases_is_valid() {
-    let case = shatter_cases::load_case(&bad_case("valid"), None, &[]).expect("valid.toml loads");
+    let case = shatter::load::load_case(&bad_case("valid"), None, &[]).expect("valid.toml loads");
     assert_eq!(case.spec.bodies.len(), 1);
     // And so are the overrides the --set cases get wrong.
-    shatter_cases::load_case(
+    shatter::load::load_case(
         &bad_case("valid"),
         None,
         &[
@@ -118,11 +118,11 @@ fn shipped_cases_load_at_both_tiers() {
     // The overrides the bad cases get wrong work on the shipped cases.
     for name in ["piston", "sod", "oscillating_plate", "spinning_body"] {
         for tier in ["quick", "full"] {
-            shatter_cases::load_case(&case_file(name), Some(tier), &[])
+            shatter::load::load_case(&case_file(name), Some(tier), &[])
                 .unwrap_or_else(|e| panic!("{name} at tier {tier}: {e}"));
         }
     }
-    let sod = shatter_cases::load_case(
+    let sod = shatter::load::load_case(
         &case_file("sod"),
         Some("quick"),
         &[
@@ -227,7 +227,7 @@ fn unknown_package() {
 #[test]
 fn the_base_of_the_3d_bad_cases_is_valid() {
     let case =
-        shatter_cases::load_case(&bad_case("valid_3d"), None, &[]).expect("valid_3d.toml loads");
+        shatter::load::load_case(&bad_case("valid_3d"), None, &[]).expect("valid_3d.toml loads");
     assert_eq!(case.spec.case.dimension, 3);
 }
 

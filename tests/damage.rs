@@ -3,8 +3,8 @@
 
 use crate::common::{case_file, scratch};
 use crate::verification::run_quick;
+use shatter::load::load_case;
 use shatter::runner::{RunOptions, run_case};
-use shatter_cases::load_case;
 
 /// Benz-Asphaug seeding at 100x25: the count law holds to rounding, the flaws-per-node
 /// histogram matches random assignment stopped at full coverage (χ² p > 0.01), and the
@@ -23,7 +23,7 @@ fn benz_asphaug_flaws_follow_the_weibull_law() {
             ],
         );
         let (deviation, p, total, coupon) =
-            shatter_validation::acceptance::flaw_statistics(&dir).unwrap();
+            shatter_validation::verification::flaw_statistics(&dir).unwrap();
         assert!(
             deviation <= 1.0,
             "{tag}: count law off by {deviation} flaws"
@@ -107,7 +107,7 @@ fn node_local_flaws_pass_kolmogorov_smirnov() {
         );
         // Equal lattice volumes: every node has the same ε_max = (n_f/(k V_i))^(1/m).
         let (p, total, expected) =
-            shatter_validation::acceptance::node_local_flaw_statistics(&dir).unwrap();
+            shatter_validation::verification::node_local_flaw_statistics(&dir).unwrap();
         assert_eq!(total, expected, "{tag}: {n_f} flaws per node");
         assert!(p > 0.01, "{tag}: KS p = {p}");
     }
@@ -125,13 +125,13 @@ fn faster_rod_breaks_in_more_places_and_keeps_its_energy_budget() {
             &[&format!("loading.v0={v0}")],
         );
         let summary = shatter_validation::read_summary(&dir).unwrap();
-        let energy_error = summary.extra["energy"]["relative_error"].as_f64().unwrap();
+        let energy_error = summary.energy.relative_error;
         assert!(
             energy_error.abs() < 0.01,
             "v0 = {v0}: energy budget off by {energy_error:.3e}"
         );
         breaks.push(
-            shatter_validation::acceptance::rod_fragments(&dir)
+            shatter_validation::verification::rod_fragments(&dir)
                 .unwrap()
                 .breaks,
         );
@@ -148,7 +148,7 @@ fn faster_rod_breaks_in_more_places_and_keeps_its_energy_budget() {
 #[test]
 fn slow_rod_breaks_within_the_grady_kipp_band() {
     let (dir, _) = run_quick("tensile_rod", "band-v10", &["loading.v0=10"]);
-    let f = shatter_validation::acceptance::rod_fragments(&dir).unwrap();
+    let f = shatter_validation::verification::rod_fragments(&dir).unwrap();
     assert!(
         (1..=4).contains(&f.breaks),
         "{} breaks at 10 m/s (Grady-Kipp {:.2})",
@@ -176,7 +176,7 @@ fn rod_fragments_are_identical_at_one_and_two_threads() {
         pool.install(|| run_case(&loaded, &dir, &RunOptions::default()))
             .unwrap();
         let summary = shatter_validation::read_summary(&dir).unwrap();
-        let file = summary.extra["fragments"].as_str().unwrap().to_string();
+        let file = summary.fragments.clone().unwrap();
         lists.push(std::fs::read(dir.join(file)).unwrap());
     }
     assert!(

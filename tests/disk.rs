@@ -30,7 +30,7 @@ fn tensile_disk_symmetry_mirrors_turnaround_and_energy() {
 #[test]
 fn tensile_disk_fragments_are_reported_against_grady_kipp_at_the_areal_rate() {
     let (dir, _) = run_quick("tensile_disk", "grady-kipp", &[]);
-    let d = shatter_validation::acceptance::disk_fragments(&dir).unwrap();
+    let d = shatter_validation::verification::disk_fragments(&dir).unwrap();
     let (v0, radius) = (100.0, 0.1);
     assert_eq!(d.strain_rate, 2.0 * v0 / radius);
     let rho0 = 7900.0;

@@ -20,7 +20,7 @@ fn quick_run() -> &'static (PathBuf, Vec<Check>) {
 fn flyer_plate_precursor_plateau_and_energy() {
     let (dir, checks) = quick_run();
     let summary = shatter_validation::read_summary(&dir).unwrap();
-    assert_eq!(summary.extra["impact_velocity"].as_f64(), Some(300.0));
+    assert_eq!(summary.stated["impact_velocity"], 300.0);
     assert_eq!(check(&checks, "flyer.precursor_velocity").tolerance, 0.1);
     assert_eq!(check(&checks, "flyer.plateau_velocity").tolerance, 0.03);
     assert_eq!(check(&checks, "energy.relative_error").reference, 0.01);
@@ -76,7 +76,7 @@ fn flyer_plate_2d_strip_reproduces_the_uniaxial_run() {
     let (dir_1d, _) = run_quick("flyer_plate", "nx600", &["resolution.nx=600"]);
     let trace = |dir: &std::path::Path| {
         let (time, velocity) =
-            shatter_validation::acceptance::flyer_plate_trace(dir).expect("VISAR trace written");
+            shatter_validation::verification::flyer_plate_trace(dir).expect("VISAR trace written");
         let keep = time.iter().take_while(|&&s| s <= 1.3e-6).count();
         (time[..keep].to_vec(), velocity[..keep].to_vec())
     };

@@ -10,8 +10,8 @@
 
 use crate::common::scratch;
 use shatter::ladder::{mean_and_standard_error, rungs, without_seed};
+use shatter::load::load_case;
 use shatter::runner::{RunOptions, run_case};
-use shatter_cases::load_case;
 use std::path::PathBuf;
 
 /// Band of the mean fragment length over the Grady-Kipp size.
@@ -49,7 +49,7 @@ fn rod_ladder_at(v0: f64) -> Vec<RungResult> {
             rung.label,
             outcome.failure
         );
-        let f = shatter_validation::acceptance::rod_fragments(&dir).expect("fragments");
+        let f = shatter_validation::verification::rod_fragments(&dir).expect("fragments");
         let key = without_seed(&rung.label).to_string();
         match out.iter_mut().find(|r| r.label == key) {
             Some(r) => r.lengths.push(f.length_over_pieces),
@@ -144,7 +144,7 @@ fn disk_fragment_mass_holds_grady_kipp_at_two_resolutions() {
             "n_r = {n_r}: {:?}",
             outcome.failure
         );
-        let d = shatter_validation::acceptance::disk_fragments(&dir).expect("fragments");
+        let d = shatter_validation::verification::disk_fragments(&dir).expect("fragments");
         ratios.push((
             n_r,
             d.large_fragments,

@@ -193,8 +193,8 @@ thread_local! {
 fn load_bytes(bytes: &[u8]) {
     CASE_FILE.with(|path| {
         std::fs::write(path, bytes).unwrap();
-        let _ = shatter_cases::load_case(path, None, &[]);
-        let _ = shatter_cases::load_case(path, Some("quick"), &["time.end=1e-3".into()]);
+        let _ = shatter::load::load_case(path, None, &[]);
+        let _ = shatter::load::load_case(path, Some("quick"), &["time.end=1e-3".into()]);
     });
 }
 
@@ -270,7 +270,7 @@ fn case_loader_survives_arbitrary_overrides() {
     fuzz("case loader, overrides", case, |(c, o)| {
         let name = ["noh", "oscillating_plate", "sod"][*c];
         let path = root().join("cases").join(format!("{name}.toml"));
-        let _ = shatter_cases::load_case(&path, Some("quick"), &[o.clone()]);
+        let _ = shatter::load::load_case(&path, Some("quick"), &[o.clone()]);
     });
 }
 

@@ -8,10 +8,10 @@
 use crate::common::{assert_passed, check};
 use crate::common::{case_file, scratch};
 use shatter::analysis::check_run;
+use shatter::load::load_case;
 use shatter::runner::{RunOptions, run_case};
-use shatter_cases::load_case;
 use shatter_validation::Check;
-use shatter_validation::acceptance::{clumping_analysis, noh_analysis, robustness_checks};
+use shatter_validation::verification::{clumping_analysis, noh_analysis, robustness_checks};
 use std::path::PathBuf;
 
 /// Runs `case` at the quick tier with `overrides`; the run may be stopped by the

@@ -18,7 +18,7 @@ const ALL_FORMATS: &str = "output.formats=[\"csv\", \"vtk\", \"parquet\"]";
 /// Runs `case` (quick tier) in process with `overrides` into a fresh scratch folder.
 fn run(case: &str, tag: &str, overrides: &[&str]) -> (PathBuf, RunSummary) {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let loaded = shatter_cases::load_case(&case_file(case), Some("quick"), &overrides)
+    let loaded = shatter::load::load_case(&case_file(case), Some("quick"), &overrides)
         .expect("the case loads");
     let dir = scratch(&format!("formats-{tag}"));
     let outcome = run_case(&loaded, &dir, &RunOptions::default()).expect("the run is recorded");
@@ -119,14 +119,13 @@ fn pvd_entries(path: &Path) -> Vec<(f64, String)> {
 /// CSV's text reads back to the very f64, so "to rounding" is exact here); the
 /// `.pvd` lists each `.vtu` at its snapshot's time; the manifest lists every file.
 fn assert_formats_agree(dir: &Path, summary: &RunSummary, dimension: usize) {
-    let manifest: Vec<String> = shatter_validation::manifest::recorded_manifest(summary)
-        .unwrap()
-        .into_iter()
-        .map(|e| e.file)
-        .collect();
+    let manifest: Vec<String> = summary.manifest.iter().cloned().map(|e| e.file).collect();
     shatter_validation::verify_record(dir, summary).expect("the record verifies");
     assert!(summary.snapshots.len() >= 2, "several snapshots to compare");
-    assert_eq!(summary.extra["vtk_series"], shatter::snapshot::PVD_FILE);
+    assert_eq!(
+        summary.vtk_series.as_deref(),
+        Some(shatter::snapshot::PVD_FILE)
+    );
     assert!(manifest.iter().any(|f| f == shatter::snapshot::PVD_FILE));
     let series = pvd_entries(&dir.join(shatter::snapshot::PVD_FILE));
     assert_eq!(
@@ -265,8 +264,8 @@ fn rod_taylor_and_flyer_snapshots_agree_in_csv_parquet_and_vtk() {
         &["time.end=6e-6", "time.snapshots=[0.0, 3e-6]", ALL_FORMATS],
     );
     assert_eq!(
-        taylor_summary.extra["case_spec"]["case"]["geometry"],
-        "axisymmetric"
+        taylor_summary.case_spec.case.geometry,
+        shatter_cases::spec::GeometryName::Axisymmetric
     );
     assert_formats_agree(&taylor, &taylor_summary, 2);
     // In (r, z) the points are (r, z, 0): every x is a radius.
@@ -295,7 +294,7 @@ fn checks_from_parquet_equal_checks_from_csv() {
         "checks",
         &["time.end=40e-6", "output.formats=[\"csv\", \"parquet\"]"],
     );
-    let from_csv = shatter_validation::acceptance::analyse(&dir).unwrap();
+    let from_csv = shatter_validation::verification::analyse(&dir).unwrap();
     let from_parquet = shatter::analysis::check_run(&dir).unwrap();
     assert!(!from_csv.is_empty());
     // Compared through their Debug text: a report check's tolerance is NaN, unequal to
@@ -392,11 +391,7 @@ fn a_resumed_run_writes_every_format_byte_identical() {
     // Exit 1 is a finished run whose gates failed (the rod cut short is unbroken).
     crate::common::assert_finished(&o);
     let summary = read_summary(&straight).unwrap();
-    let files: Vec<String> = shatter_validation::manifest::recorded_manifest(&summary)
-        .unwrap()
-        .into_iter()
-        .map(|e| e.file)
-        .collect();
+    let files: Vec<String> = summary.manifest.iter().cloned().map(|e| e.file).collect();
     for ext in [".csv", ".parquet", ".vtu", ".pvd"] {
         assert!(
             files.iter().any(|f| f.ends_with(ext)),

@@ -136,7 +136,7 @@ fn assert_page_complete(
     assert_eq!(rows.len(), total);
     for d in dirs {
         let s = read_summary(d).unwrap();
-        let case_file = s.extra["case_file"].as_str().unwrap();
+        let case_file = s.case_file.as_str();
         assert!(
             html.contains(&escape(case_file)),
             "provenance of {case_file}"

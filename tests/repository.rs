@@ -180,7 +180,7 @@ fn a_copy_of_the_repository_alone_loads_every_case_with_its_data() {
     assert!(cases.len() > 10, "{} cases in the copy", cases.len());
     let mut data_files = 0;
     for case in &cases {
-        let loaded = shatter_cases::load_case(case, Some("quick"), &[])
+        let loaded = shatter::load::load_case(case, Some("quick"), &[])
             .unwrap_or_else(|e| panic!("the copy cannot load {}: {e}", case.display()));
         // Reference files are recorded by absolute path once read: each is the copy's.
         let mut resolved = Vec::new();

@@ -47,7 +47,7 @@ fn ladder_at_190() -> (
     [shatter_validation::Check; 3],
 ) {
     let loaded =
-        shatter_cases::load_case(&crate::common::case_file("taylor_anvil"), None, &[]).unwrap();
+        shatter::load::load_case(&crate::common::case_file("taylor_anvil"), None, &[]).unwrap();
     let ladder = loaded.spec.ladder.expect("the Taylor case has a ladder");
     assert_eq!(ladder.keys, ["resolution.nx"]);
     let rungs: Vec<i64> = ladder
@@ -68,7 +68,7 @@ fn ladder_at_190() -> (
         let (dir, checks) = run_quick("taylor_anvil", &format!("v190-nx{nx}"), &[&set[0], &set[1]]);
         assert_rod_came_to_rest(&checks);
         let summary = shatter_validation::record::read_summary(&dir).unwrap();
-        hs[k] = summary.extra["spacing"].as_f64().unwrap();
+        hs[k] = summary.spacing;
         lengths.push(check(&checks, "taylor.final_length").clone());
         faces.push(check(&checks, "taylor.final_face_diameter").clone());
     }
@@ -210,7 +210,7 @@ fn axisymmetric_taylor_rod_matches_the_three_dimensional_rod() {
     let axi_initial: Vec<(f64, f64)> = axi_initial.iter().map(|p| (p[0], p[1])).collect();
     let axi_last: Vec<(f64, f64)> = axi_last.iter().map(|p| (p[0], p[1])).collect();
 
-    let loaded = shatter_cases::load_case(
+    let loaded = shatter::load::load_case(
         &crate::common::case_file("taylor_anvil"),
         Some("quick"),
         &overrides,
@@ -224,7 +224,7 @@ fn axisymmetric_taylor_rod_matches_the_three_dimensional_rod() {
 
     // The 3-D quarter rod at its base resolution, set up as the axisymmetric one.
     let solid_case =
-        shatter_cases::load_case(&crate::common::case_file("taylor_anvil_3d"), None, &[]).unwrap();
+        shatter::load::load_case(&crate::common::case_file("taylor_anvil_3d"), None, &[]).unwrap();
     let (a, b) = (&loaded.spec, &solid_case.spec);
     assert_eq!(b.case.dimension, 3);
     assert_eq!(shatter_cases::build::base_spacing(b).0, dx, "12 across");

@@ -60,19 +60,17 @@ fn three_d_rod_runs_from_the_command_line_keeps_energy_and_is_thread_independent
     let summary = read_summary(&one).unwrap();
     assert_eq!(summary.dimension, 3);
     assert_eq!(summary.n_particles, 32 * 8 * 8);
-    assert_eq!(summary.extra["outcome"], "completed");
-    let energy = summary.extra["energy"]["relative_error"].as_f64().unwrap();
-    let worst = summary.extra["monitor"]["max_energy_error"]
-        .as_f64()
-        .unwrap();
+    assert!(summary.completed());
+    let energy = summary.energy.relative_error;
+    let worst = summary.monitor.max_energy_error;
     assert!(
         energy.abs() <= worst && worst < 1.5e-4,
         "energy error {energy:.2e} at the end, {worst:.2e} at worst (tolerance 1.5e-4)"
     );
     // The node-local flaws: one per node, seeded from each node's 3-D cell.
-    assert_eq!(summary.extra["n_flaws"], 2048);
+    assert_eq!(summary.n_flaws, Some(2048));
     let cell = 0.00625f64.powi(3);
-    let volume = summary.extra["flaw_volume"].as_f64().unwrap();
+    let volume = summary.flaw_volume.unwrap();
     assert!(
         (volume / (2048.0 * cell) - 1.0).abs() < 1e-12,
         "flaw volume {volume:e} m³ is the rod's, 2048 cells of (6.25 mm)³"
@@ -104,8 +102,7 @@ fn three_d_rod_runs_from_the_command_line_keeps_energy_and_is_thread_independent
             sxx[i] + syy[i] + szz[i]
         );
     }
-    let fragments =
-        read_time_series_csv(one.join(summary.extra["fragments"].as_str().unwrap())).unwrap();
+    let fragments = read_time_series_csv(one.join(summary.fragments.as_deref().unwrap())).unwrap();
     for column in ["mass", "x", "y", "z", "vx", "vy", "vz", "xmin", "xmax"] {
         assert!(
             fragments.column(column).is_some(),
@@ -148,7 +145,7 @@ fn three_d_rod_runs_from_the_command_line_keeps_energy_and_is_thread_independent
 /// swapped) breaks the symmetry at the size of the field itself.
 #[test]
 fn three_d_rod_without_damage_keeps_the_symmetries_of_its_cross_section() {
-    let case = shatter_cases::load_case(
+    let case = shatter::load::load_case(
         &case_file("tensile_rod_3d"),
         Some("quick"),
         &[

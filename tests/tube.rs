@@ -30,7 +30,7 @@ fn expanding_tube_probes_match_the_experiment_in_size_and_order() {
     ] {
         assert_passed(&checks, name);
     }
-    let t = shatter_validation::acceptance::tube_analysis(&dir).unwrap();
+    let t = shatter_validation::verification::tube_analysis(&dir).unwrap();
     let files: Vec<&str> = t
         .probes
         .iter()
@@ -74,7 +74,7 @@ fn expanding_tube_probes_match_the_experiment_in_size_and_order() {
 /// by the lattice to fill the width) within a quarter of s.
 #[test]
 fn radial_clearance_is_counted_in_the_body_s_own_spacings() {
-    let case = shatter_cases::load_case(
+    let case = shatter::load::load_case(
         &crate::common::case_file("expanding_tube"),
         Some("quick"),
         &["bodies.1.spacing_factor=2".to_string()],

@@ -5,8 +5,8 @@
 use crate::common::{assert_passed, check};
 use crate::common::{case_file, scratch};
 use shatter::analysis::check_run;
+use shatter::load::load_case;
 use shatter::runner::{RunOptions, run_case};
-use shatter_cases::load_case;
 use shatter_validation::Check;
 use std::path::PathBuf;
 
@@ -31,7 +31,7 @@ fn sod_density_error_converges_at_first_order() {
     let mut errors = Vec::new();
     for nx in [400, 800, 1600] {
         let (dir, _) = run_quick("sod", &format!("nx{nx}"), &[&format!("resolution.nx={nx}")]);
-        let err = shatter_validation::acceptance::sod_l1_error(&dir).unwrap();
+        let err = shatter_validation::verification::sod_l1_error(&dir).unwrap();
         hs.push(1.0 / nx as f64);
         errors.push(err);
     }
@@ -84,7 +84,8 @@ fn plate_ladder() -> &'static PlateLadder {
                 &format!("nx{nx}"),
                 &[&format!("resolution.nx={nx}")],
             );
-            (periods[k], reference) = shatter_validation::acceptance::plate_periods(&dir).unwrap();
+            (periods[k], reference) =
+                shatter_validation::verification::plate_periods(&dir).unwrap();
             all_checks.push(checks);
         }
         (

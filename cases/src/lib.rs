@@ -9,11 +9,14 @@
 //! * [`load`]: reading a case, tiers, `--set` overrides, variants ([`load_variant`]),
 //!   the material library and every check of a value's range (bad input is one
 //!   [`CaseError`] naming file, key and allowed values);
-//! * [`validation`]: the keys each `[validation]` kind takes, and `open` gates;
 //! * [`dimensions`]: what 1-D, 2-D, (r, z) and 3-D allow;
 //! * [`lattice`], [`build`]: particles on a lattice per body shape, boundaries,
 //!   loading and the Weibull flaws (their volume per node);
 //! * [`error`]: the one error type, with the line of the offending key.
+//!
+//! The `[validation]` table is kept as written: the verification case it names (the
+//! validation crate's `verification` modules) reads its keys and the reference files
+//! they name.
 
 pub mod build;
 pub mod dimensions;
@@ -21,9 +24,11 @@ pub mod error;
 pub mod lattice;
 pub mod load;
 pub mod spec;
-pub mod validation;
 
 pub use build::build_scene;
 pub use error::CaseError;
-pub use load::{LoadedCase, default_case_dir, load_case, load_variant};
+pub use load::{
+    LoadedCase, SpecCheck, default_case_dir, load_case, load_case_with, load_variant,
+    load_variant_with,
+};
 pub use spec::CaseSpec;

@@ -32,7 +32,17 @@ impl LoadedCase {
 /// The case at `path` at `tier` as its variant `name`: the variant's `set` applied as
 /// overrides after the tier, and its open gates added to `[validation] open`.
 pub fn load_variant(path: &Path, tier: &str, name: &str) -> Result<LoadedCase, CaseError> {
-    let base = load_case(path, Some(tier), &[])?;
+    load_variant_with(path, tier, name, &|_, _, _| Ok(()))
+}
+
+/// [`load_variant`] with a further check of the spec, as [`load_case_with`].
+pub fn load_variant_with(
+    path: &Path,
+    tier: &str,
+    name: &str,
+    check: SpecCheck,
+) -> Result<LoadedCase, CaseError> {
+    let base = load_case_with(path, Some(tier), &[], check)?;
     let Some(v) = base.spec.variants.iter().find(|v| v.name == name) else {
         let known: Vec<&str> = base.spec.variants.iter().map(|v| v.name.as_str()).collect();
         return Err(CaseError::new(
@@ -49,7 +59,7 @@ pub fn load_variant(path: &Path, tier: &str, name: &str) -> Result<LoadedCase, C
         .iter()
         .map(|(k, value)| format!("{k}={value}"))
         .collect();
-    let mut case = load_case(path, Some(tier), &overrides)?;
+    let mut case = load_case_with(path, Some(tier), &overrides, check)?;
     if !v.open.is_empty() {
         let validation = case.spec.validation.get_or_insert_with(toml::Table::new);
         let open = validation
@@ -81,12 +91,29 @@ pub fn read_library(path: &Path) -> Result<BTreeMap<String, MaterialSpec>, CaseE
     toml::from_str(&source).map_err(|e| CaseError::from_toml(path, &source, &e))
 }
 
+/// A further check of a loaded case's spec, run after this crate's own (with the
+/// case file's path and text, for the line of a refused key): the program passes the
+/// verification case's check of the `[validation]` table, which may also rewrite the
+/// table (reference files to absolute paths).
+pub type SpecCheck<'a> = &'a dyn Fn(&mut CaseSpec, &Path, &str) -> Result<(), CaseError>;
+
 /// Reads `path`, applies the overrides of `tier` (if any) and then `overrides`
 /// (`key=value` strings), and validates the result.
 pub fn load_case(
     path: &Path,
     tier: Option<&str>,
     overrides: &[String],
+) -> Result<LoadedCase, CaseError> {
+    load_case_with(path, tier, overrides, &|_, _, _| Ok(()))
+}
+
+/// [`load_case`], then `check`; a value `check` refuses that a tier or `--set` gave is
+/// named with its origin, as this crate's own refusals are.
+pub fn load_case_with(
+    path: &Path,
+    tier: Option<&str>,
+    overrides: &[String],
+    check: SpecCheck,
 ) -> Result<LoadedCase, CaseError> {
     let source = std::fs::read_to_string(path).map_err(|e| {
         let message = if e.kind() == std::io::ErrorKind::NotFound {
@@ -154,10 +181,10 @@ pub fn load_case(
         apply_overrides(path, &spec, &pairs)?
     };
     let mut spec = spec;
-    resolve_reference_files(path, &source, &mut spec)?;
     let library = read_library(&default_library_path())?;
     let checked = resolve_materials(path, &source, &spec, &library).and_then(|materials| {
         validate(path, &source, &spec, &materials)?;
+        check(&mut spec, path, &source)?;
         Ok(materials)
     });
     // A refused value an override gave is the override's fault, not the file's line.
@@ -180,63 +207,6 @@ pub fn load_case(
         materials,
         variant: None,
     })
-}
-
-/// The reference data files a case's `[validation]` names — `references` (VISAR
-/// traces, one per probe) and `fragment_masses` — relative to the case file's
-/// directory: each must read and parse now, and is recorded by its absolute path.
-fn resolve_reference_files(
-    path: &Path,
-    source: &str,
-    spec: &mut CaseSpec,
-) -> Result<(), CaseError> {
-    let Some(validation) = spec.validation.as_mut() else {
-        return Ok(());
-    };
-    let base = path.parent().unwrap_or(Path::new("."));
-    let resolve = |key: &str, value: &toml::Value, trace: bool| -> Result<toml::Value, CaseError> {
-        let refuse =
-            |message: String| CaseError::new(path, key, message).at_line(line_of_key(source, key));
-        let Some(name) = value.as_str() else {
-            return Err(refuse(format!(
-                "must be a file path (a string), got {value}"
-            )));
-        };
-        let file = base.join(name);
-        let parsed = if trace {
-            shatter_validation::reference::read_visar_trace(&file).map(|_| ())
-        } else {
-            shatter_validation::reference::read_fragment_masses(&file).map(|_| ())
-        };
-        parsed.map_err(|e| {
-            refuse(format!(
-                "reference data `{name}` (relative to {}) cannot be used: {e}",
-                base.display()
-            ))
-        })?;
-        let absolute = std::fs::canonicalize(&file).unwrap_or(file);
-        Ok(toml::Value::String(absolute.display().to_string()))
-    };
-    if let Some(list) = validation.get("references").cloned() {
-        let Some(items) = list.as_array() else {
-            return Err(CaseError::new(
-                path,
-                "validation.references",
-                format!("must be an array of file paths, got {list}"),
-            )
-            .at_line(line_of_key(source, "validation.references")));
-        };
-        let resolved = items
-            .iter()
-            .map(|v| resolve("validation.references", v, true))
-            .collect::<Result<Vec<_>, _>>()?;
-        validation.insert("references".into(), toml::Value::Array(resolved));
-    }
-    if let Some(v) = validation.get("fragment_masses").cloned() {
-        let resolved = resolve("validation.fragment_masses", &v, false)?;
-        validation.insert("fragment_masses".into(), resolved);
-    }
-    Ok(())
 }
 
 /// A command-line value as TOML: numbers, booleans and arrays as such, anything else a string.
@@ -420,9 +390,6 @@ pub fn validate(
     };
     let dim = spec.case.dimension;
     crate::dimensions::check_case(path, source, spec)?;
-    if let Some(table) = &spec.validation {
-        crate::validation::check_table(path, source, table)?;
-    }
     positive(path, source, "time.end", spec.time.end, "time in seconds")?;
     for (k, &t) in spec.time.snapshots.iter().enumerate() {
         if !(0.0..=spec.time.end).contains(&t) {

@@ -2,14 +2,17 @@
 //! outputs.
 //!
 //! This crate knows nothing of the solver: it reads what a run recorded
-//! ([`record`]) and compares it with references computed here from the literature
+//! ([`record`]: the typed summary, with the case as run; [`manifest`]: its files'
+//! checksums) and compares it with references computed here from the literature
 //! ([`riemann`], [`noh`], [`piston`], [`plate`], [`cylinder`], [`grady_kipp`],
-//! [`weibull`], [`taylor`]; [`cracks`] reads the crack pattern) through the
-//! [`metrics`] and the [`check`] records. SI units throughout.
+//! [`weibull`], [`taylor`], [`flyer`], [`visar`] and [`reference`] for the experiments'
+//! data; [`cracks`] reads the crack pattern) through the [`metrics`] and the [`check`]
+//! records. [`verification`] holds the verification cases, one module per kind of
+//! reference a case's `[validation]` table names: its parameters, analysis and checks.
+//! SI units throughout.
 
 #![warn(missing_docs)]
 
-pub mod acceptance;
 pub mod check;
 pub mod cracks;
 pub mod cylinder;
@@ -25,6 +28,7 @@ pub mod reference;
 pub mod riemann;
 mod roots;
 pub mod taylor;
+pub mod verification;
 pub mod visar;
 pub mod weibull;
 
@@ -45,8 +49,9 @@ pub use plate::{
     plate_angular_frequency, plate_period,
 };
 pub use record::{
-    RecordError, RunSummary, Snapshot, SnapshotReader, SnapshotRef, TimeSeries, read_csv_snapshot,
-    read_snapshot, read_summary, read_time_series_csv,
+    EnergyRecord, MonitorRecord, MonitorWarningRecord, Outcome, RecordError, RunSummary, Snapshot,
+    SnapshotReader, SnapshotRef, TimeSeries, read_csv_snapshot, read_snapshot, read_summary,
+    read_time_series_csv,
 };
 pub use riemann::{GasState, sample, sod_star};
 pub use weibull::{

@@ -48,22 +48,11 @@ pub fn manifest_of(run_dir: &Path, files: &[String]) -> Result<Vec<ManifestEntry
         .collect()
 }
 
-/// The manifest a summary records (empty for a record without one).
-pub fn recorded_manifest(summary: &RunSummary) -> Result<Vec<ManifestEntry>, String> {
-    match summary.extra.get("manifest") {
-        None => Ok(Vec::new()),
-        Some(v) => serde_json::from_value(v.clone())
-            .map_err(|e| format!("summary.json: the manifest does not read ({e})")),
-    }
-}
-
 /// Checks every file the summary's manifest lists against its size and checksum; the
 /// error names the first file that is missing, of another size or another checksum.
 pub fn verify_record(run_dir: &Path, summary: &RunSummary) -> Result<(), RecordError> {
     let damaged = |path: std::path::PathBuf, what: String| RecordError::Damaged { path, what };
-    let entries =
-        recorded_manifest(summary).map_err(|what| damaged(run_dir.join("summary.json"), what))?;
-    for e in &entries {
+    for e in &summary.manifest {
         let path = run_dir.join(&e.file);
         let bytes = match std::fs::read(&path) {
             Ok(b) => b,
@@ -105,18 +94,12 @@ mod tests {
         let m = manifest_of(&dir, &files).unwrap();
         assert_eq!(m[0].bytes, 12);
         assert_eq!(m[1].crc32, format!("{:08x}", crc32(b"t\n0\n")));
-        let mut summary: RunSummary = serde_json::from_str(
-            r#"{"case": "c", "dimension": 1, "n_particles": 1, "steps": 1,
-                "wall_seconds": 1.0, "particle_steps_per_second": 1.0, "threads": 1}"#,
-        )
-        .unwrap();
+        let mut summary = RunSummary::example();
         assert!(
             verify_record(&dir, &summary).is_ok(),
             "no manifest: as it reads"
         );
-        summary
-            .extra
-            .insert("manifest".into(), serde_json::to_value(&m).unwrap());
+        summary.manifest = m;
         verify_record(&dir, &summary).unwrap();
 
         std::fs::write(dir.join("a.csv"), "x,y\n1,2\n").unwrap();
