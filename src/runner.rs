@@ -452,17 +452,6 @@ fn run_dim<const D: usize>(
     files.push("history.csv".into());
     files.extend(probes.iter().map(|p| format!("visar_{}.csv", p.name)));
     let manifest = shatter_validation::manifest::manifest_of(out_dir, &files)?;
-    // The numbers the case's [validation] table states (e.g. the flyer plate's
-    // `impact_velocity`) also at the top level.
-    let stated = spec
-        .validation
-        .iter()
-        .flatten()
-        .filter_map(|(k, v)| {
-            let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64))?;
-            Some((k.clone(), x))
-        })
-        .collect();
     let summary = RunSummary {
         case: spec.case.name.clone(),
         dimension: D as u32,
@@ -525,7 +514,6 @@ fn run_dim<const D: usize>(
         time_reached: sim.time,
         variant: case.variant.clone(),
         vtk_series,
-        stated,
     };
     write_summary(out_dir, &summary)?;
     drop(lock);

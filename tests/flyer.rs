@@ -14,13 +14,13 @@ fn quick_run() -> &'static (PathBuf, Vec<Check>) {
 }
 
 /// Precursor amplitude 2 u_HEL within 10 %, plateau at the impact speed within 3 %,
-/// energy within 1 %; summary.json carries impact_velocity, and the spall strength
+/// energy within 1 %; the case as run states impact_velocity, and the spall strength
 /// from the pull-back is reported as a figure (finite) beside the checks.
 #[test]
 fn flyer_plate_precursor_plateau_and_energy() {
     let (dir, checks) = quick_run();
     let summary = shatter_validation::read_summary(&dir).unwrap();
-    assert_eq!(summary.stated["impact_velocity"], 300.0);
+    assert_eq!(summary.validation_number("impact_velocity"), Some(300.0));
     assert_eq!(check(&checks, "flyer.precursor_velocity").tolerance, 0.1);
     assert_eq!(check(&checks, "flyer.plateau_velocity").tolerance, 0.03);
     assert_eq!(check(&checks, "energy.relative_error").reference, 0.01);

@@ -193,9 +193,6 @@ pub struct RunSummary {
     /// The VTK series (`.pvd`) of the snapshots, when written.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vtk_series: Option<String>,
-    /// The numbers the case's `[validation]` table states, also at the top level.
-    #[serde(flatten)]
-    pub stated: BTreeMap<String, f64>,
 }
 
 /// Whether a run reached its end time.
@@ -375,7 +372,6 @@ impl RunSummary {
             time_reached: 1.0,
             variant: None,
             vtk_series: None,
-            stated: BTreeMap::new(),
         }
     }
 
@@ -548,8 +544,7 @@ mod tests {
             "git_commit": null,
             "snapshots": [{"time": 0.0, "file": "s0.csv"}, {"time": 0.2, "file": "s1.csv"}],
             "checks": [{"name": "p*", "value": 0.303, "reference": 0.30313,
-                        "tolerance": 0.01, "passed": true}],
-            "rod_length": 0.2
+                        "tolerance": 0.01, "passed": true}]
         });
         for (k, v) in fields.as_object().unwrap() {
             summary[k] = v.clone();
@@ -563,7 +558,6 @@ mod tests {
         );
         assert_eq!(s.git_commit, None);
         assert_eq!(s.checks[0].note, "");
-        assert_eq!(s.stated["rod_length"], 0.2);
         assert_eq!(s.nearest_snapshot(0.15).unwrap().file, "s1.csv");
         let snap = read_snapshot(s.snapshot_path(&dir, 1).unwrap()).unwrap();
         assert_eq!(snap.column("vx").unwrap(), &[0.0, 0.5]);
