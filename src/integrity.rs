@@ -51,7 +51,7 @@ impl Identity {
     pub fn of(case: &LoadedCase) -> Self {
         Identity {
             format: FORMAT_VERSION,
-            commit: crate::runner::git_commit(),
+            commit: crate::provenance::git_commit(),
             case: resolved_case(case),
             materials: serde_json::to_value(&case.materials).unwrap_or_default(),
         }

@@ -240,33 +240,7 @@ pub fn run_ladder(
             Ok(c) => (c, outcome.failure.map(|f| f.to_string())),
             Err(e) => (Vec::new(), Some(e.to_string())),
         };
-        let mut figures = Vec::new();
-        if let Ok(f) = shatter_validation::verification::rod_fragments(&dir) {
-            figures.push(("breaks".into(), f.breaks as f64));
-            figures.push(("pieces".into(), f.pieces as f64));
-            figures.push(("length_over_pieces".into(), f.length_over_pieces));
-            figures.push((
-                "length_over_pieces_ratio".into(),
-                f.length_over_pieces / f.expected_size,
-            ));
-            figures.push(("area_size_ratio".into(), f.area_size / f.expected_size));
-            figures.push(("expected_breaks".into(), f.expected_breaks));
-            figures.push(("mean_fragment_length".into(), f.mean_length));
-            figures.push(("grady_kipp_size".into(), f.expected_size));
-            figures.push(("size_ratio".into(), f.mean_length / f.expected_size));
-        }
-        // The flaw statistics the checks computed for this seeding (node-local: KS p;
-        // Benz-Asphaug: count law, χ² p), with the flaw count as a figure.
-        for (check_name, figure) in [
-            ("weibull.threshold_ks_p", "threshold_ks_p"),
-            ("weibull.count_law_max_deviation", "count_law_deviation"),
-            ("weibull.flaws_per_node_chi2_p", "flaws_per_node_chi2_p"),
-            ("weibull.total_flaws", "flaws"),
-        ] {
-            if let Some(c) = checks.iter().find(|c| c.name == check_name) {
-                figures.push((figure.into(), c.value));
-            }
-        }
+        let figures = shatter_validation::verification::ladder_figures(&dir, &checks);
         let s = &outcome.summary;
         rows.push(LadderRow {
             case: name.clone(),

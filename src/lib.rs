@@ -15,7 +15,8 @@
 //! * [`nightly`]: every case at its full tier, resumable, with the history over nights;
 //! * [`snapshot`]: a snapshot's fields as CSV, Parquet and VTK, and the reader of the
 //!   recorded ones (Parquet where written, else CSV);
-//! * [`report`]: the HTML report and its figures; [`table`]: CSV and Parquet tables.
+//! * [`report`]: the HTML report and its figures; [`table`]: CSV and Parquet tables;
+//! * [`provenance`]: the commit, machine and date a result carries.
 
 pub mod analysis;
 pub mod integrity;
@@ -24,6 +25,7 @@ pub mod ladder;
 pub mod load;
 pub mod lock;
 pub mod nightly;
+pub mod provenance;
 pub mod report;
 pub mod runner;
 pub mod snapshot;

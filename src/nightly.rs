@@ -6,7 +6,8 @@ use crate::integrity::{CHECKPOINT_FILE, Identity, identity_of_record, read_check
 use crate::io::WriteError;
 use crate::ladder::rungs;
 use crate::load::load_case;
-use crate::runner::{RunOptions, git_commit, run_case};
+use crate::provenance::git_commit;
+use crate::runner::{RunOptions, run_case};
 use crate::suite::catalogue;
 use crate::table::{Cells, FloatFormat, Table, TableError, f64_column, read_parquet, str_column};
 use shatter_cases::CaseError;
@@ -152,7 +153,7 @@ pub fn run_nightly(out: &Path, options: &NightlyOptions) -> Result<NightlyOutcom
         }
         outcome.run_dirs.push(dir);
     }
-    let night = crate::report::utc_now()
+    let night = crate::provenance::utc_now()
         .chars()
         .take(10)
         .collect::<String>();

@@ -116,18 +116,6 @@ pub fn run_case(
     }
 }
 
-/// Commit of the working tree, if this runs inside a git checkout.
-pub fn git_commit() -> Option<String> {
-    let out = std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .ok()?;
-    out.status
-        .success()
-        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
-}
-
 fn run_dim<const D: usize>(
     case: &LoadedCase,
     out_dir: &Path,
@@ -460,7 +448,7 @@ fn run_dim<const D: usize>(
         wall_seconds: wall,
         particle_steps_per_second: pss,
         threads: threads as u32,
-        git_commit: git_commit(),
+        git_commit: crate::provenance::git_commit(),
         snapshots,
         checks: Vec::new(),
         case_file: case.path.display().to_string(),

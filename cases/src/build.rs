@@ -8,13 +8,7 @@ use solver::{Kernel, Motion, ParticleState, Scene, Tensor, Vector};
 use std::collections::BTreeMap;
 
 use crate::lattice::lattice_kernel_sum;
-pub use crate::lattice::{jitter_points, lattice, lattice_touches, spacing};
-
-/// The lattice spacing (dx, dy) of a case's resolution.
-pub fn base_spacing(spec: &CaseSpec) -> (f64, f64) {
-    let [dx, dy, _] = spacing(spec);
-    (dx, dy)
-}
+pub use crate::lattice::{base_spacing, jitter_points, lattice, lattice_touches, spacing};
 
 /// Solver material from its spec.
 pub fn material(name: &str, m: &MaterialSpec) -> solver::Material {

@@ -4,6 +4,12 @@
 use crate::spec::{CaseSpec, KernelName, ShapeSpec};
 use shatter_solver::Kernel;
 
+/// The lattice spacing (dx, dy) of a case's resolution.
+pub fn base_spacing(spec: &CaseSpec) -> (f64, f64) {
+    let [dx, dy, _] = spacing(spec);
+    (dx, dy)
+}
+
 /// The lattice spacing (dx, dy, dz) of a case's resolution: a count with its extent
 /// gives that axis's spacing; an axis without both takes dx.
 pub fn spacing(spec: &CaseSpec) -> [f64; 3] {

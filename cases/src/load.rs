@@ -598,7 +598,7 @@ pub fn validate(
                     "applies to a rectangle in an axisymmetric case (r = x)".into(),
                 );
             };
-            let (dx, _) = crate::build::base_spacing(spec);
+            let (dx, _) = crate::lattice::base_spacing(spec);
             let room = (max[0] - min[0]) / (dx * b.spacing_factor);
             if !(c >= 0.0 && c < room - 1.0) {
                 return err(

@@ -38,7 +38,7 @@ pub use grady_kipp::{
     break_band, crack_growth_speed, expected_breaks, expected_fragments, grady_kipp_alpha,
     grady_kipp_fragment_size, longitudinal_speed, rod_strain_rate,
 };
-pub use manifest::{ManifestEntry, verify_record};
+pub use manifest::verify_record;
 pub use metrics::{
     front_position, l1_error, observed_order, period_from_all_crossings, period_from_crossings,
     relative_error, richardson_extrapolation,
@@ -49,9 +49,9 @@ pub use plate::{
     plate_angular_frequency, plate_period,
 };
 pub use record::{
-    EnergyRecord, MonitorRecord, MonitorWarningRecord, Outcome, RecordError, RunSummary, Snapshot,
-    SnapshotReader, SnapshotRef, TimeSeries, read_csv_snapshot, read_snapshot, read_summary,
-    read_time_series_csv,
+    EnergyRecord, ManifestEntry, MonitorRecord, MonitorWarningRecord, Outcome, RecordError,
+    RunSummary, Snapshot, SnapshotReader, SnapshotRef, TimeSeries, read_csv_snapshot,
+    read_snapshot, read_summary, read_time_series_csv,
 };
 pub use riemann::{GasState, sample, sod_star};
 pub use weibull::{

@@ -7,24 +7,12 @@
 //! into it after the run); a record without a manifest (written before records carried
 //! one) verifies as it reads.
 
-use crate::record::{RecordError, RunSummary};
-use serde::{Deserialize, Serialize};
+use crate::record::{ManifestEntry, RecordError, RunSummary};
 use std::path::Path;
 
 /// The CRC-32 (IEEE) of `bytes`.
 pub fn crc32(bytes: &[u8]) -> u32 {
     crc32fast::hash(bytes)
-}
-
-/// One file of a record.
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
-pub struct ManifestEntry {
-    /// File, relative to the run directory.
-    pub file: String,
-    /// Size in bytes.
-    pub bytes: u64,
-    /// CRC-32 (IEEE) of the file's bytes, as 8 lower-case hex digits.
-    pub crc32: String,
 }
 
 impl ManifestEntry {

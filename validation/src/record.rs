@@ -7,7 +7,6 @@
 //! CSVs are a header row of names then rows of comma-separated numbers, no quoting.
 
 use crate::check::Check;
-use crate::manifest::ManifestEntry;
 use serde::{Deserialize, Serialize};
 use shatter_cases::spec::{CaseSpec, LoadingSpec, MaterialSpec, PackageName};
 use std::collections::BTreeMap;
@@ -195,6 +194,17 @@ pub struct RunSummary {
     pub vtk_series: Option<String>,
 }
 
+/// One file of a record, as the summary's manifest lists it (see [`crate::manifest`]).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct ManifestEntry {
+    /// File, relative to the run directory.
+    pub file: String,
+    /// Size in bytes.
+    pub bytes: u64,
+    /// CRC-32 (IEEE) of the file's bytes, as 8 lower-case hex digits.
+    pub crc32: String,
+}
+
 /// Whether a run reached its end time.
 #[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -259,11 +269,6 @@ impl RunSummary {
     /// The case's `[validation]` table, if it has one.
     pub fn validation(&self) -> Option<&toml::Table> {
         self.case_spec.validation.as_ref()
-    }
-
-    /// The `kind` of the case's `[validation]` table, if it has one.
-    pub fn validation_kind(&self) -> Option<&str> {
-        self.validation()?.get("kind")?.as_str()
     }
 
     /// A number the case's `[validation]` table states (integers read as numbers).

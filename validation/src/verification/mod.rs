@@ -49,7 +49,7 @@ pub use tensile_rod::{
 };
 
 use crate::check::{Check, CheckKind};
-use crate::record::{RecordError, SnapshotReader, read_csv_snapshot};
+use crate::record::{RecordError, RunSummary, SnapshotReader, read_csv_snapshot};
 use serde::Deserialize;
 use shatter_cases::CaseSpec;
 use shatter_cases::error::{CaseError, line_of_key};
@@ -79,6 +79,12 @@ pub trait Verification {
 
     /// The bound the case states on the energy budget's relative error, if any.
     fn energy_tolerance(&self) -> Option<f64>;
+
+    /// Figures of the run for a convergence ladder's table (name, value), beside its
+    /// checks' values: e.g. the rod's fragment count and size against Grady-Kipp.
+    fn ladder_figures(&self, _rec: &Record, _checks: &[Check]) -> Vec<(String, f64)> {
+        Vec::new()
+    }
 
     /// The keys of the table that name reference data files, relative to the case
     /// file's folder, and what each holds: [`prepare`] reads them when the case loads
@@ -349,6 +355,25 @@ pub fn analyse_with(
         open_gate(c, why);
     }
     Ok(checks)
+}
+
+/// The reference a recorded run's case names, with its parameters, if it names one
+/// that reads.
+pub fn reference_of(summary: &RunSummary) -> Option<Reference> {
+    read_table(summary.validation()?).ok().map(|v| v.reference)
+}
+
+/// The ladder figures of the run recorded in `run_dir` (see
+/// [`Verification::ladder_figures`]), given its checks; none when the record does not
+/// read.
+pub fn ladder_figures(run_dir: &Path, checks: &[Check]) -> Vec<(String, f64)> {
+    let Ok(rec) = Record::open(run_dir, &read_csv_snapshot) else {
+        return Vec::new();
+    };
+    match rec.validation() {
+        Ok(v) => v.reference.case().ladder_figures(&rec, checks),
+        Err(_) => Vec::new(),
+    }
 }
 
 /// Turns a gate the case file declares open (a known failure under study, with its

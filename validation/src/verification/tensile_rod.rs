@@ -242,4 +242,36 @@ impl Verification for Params {
     fn energy_tolerance(&self) -> Option<f64> {
         self.energy_tolerance
     }
+
+    /// The fragment figures against Grady-Kipp, then the flaw statistics the checks
+    /// computed for this seeding (node-local: KS p; Benz-Asphaug: count law, χ² p),
+    /// with the flaw count.
+    fn ladder_figures(&self, rec: &Record, checks: &[Check]) -> Vec<(String, f64)> {
+        let mut figures = Vec::new();
+        if let Ok(f) = rod_fragment_stats(rec, self) {
+            figures.push(("breaks".into(), f.breaks as f64));
+            figures.push(("pieces".into(), f.pieces as f64));
+            figures.push(("length_over_pieces".into(), f.length_over_pieces));
+            figures.push((
+                "length_over_pieces_ratio".into(),
+                f.length_over_pieces / f.expected_size,
+            ));
+            figures.push(("area_size_ratio".into(), f.area_size / f.expected_size));
+            figures.push(("expected_breaks".into(), f.expected_breaks));
+            figures.push(("mean_fragment_length".into(), f.mean_length));
+            figures.push(("grady_kipp_size".into(), f.expected_size));
+            figures.push(("size_ratio".into(), f.mean_length / f.expected_size));
+        }
+        for (check_name, figure) in [
+            ("weibull.threshold_ks_p", "threshold_ks_p"),
+            ("weibull.count_law_max_deviation", "count_law_deviation"),
+            ("weibull.flaws_per_node_chi2_p", "flaws_per_node_chi2_p"),
+            ("weibull.total_flaws", "flaws"),
+        ] {
+            if let Some(c) = checks.iter().find(|c| c.name == check_name) {
+                figures.push((figure.into(), c.value));
+            }
+        }
+        figures
+    }
 }
