@@ -7,8 +7,9 @@
 //! * [`spec`]: the typed case file (serde; unknown keys refused), including the
 //!   ladder (rungs, sweep, seeds) and the quick-suite variants;
 //! * [`load`]: reading a case, tiers, `--set` overrides, variants ([`load_variant`]),
-//!   the material library and every check of a value's range (bad input is one
-//!   [`CaseError`] naming file, key and allowed values);
+//!   the material library;
+//! * [`checks`]: every check of a value's range and of the sections' consistency
+//!   (bad input is one [`CaseError`] naming file, key and allowed values);
 //! * [`dimensions`]: what 1-D, 2-D, (r, z) and 3-D allow;
 //! * [`lattice`], [`build`]: particles on a lattice per body shape, boundaries,
 //!   loading and the Weibull flaws (their volume per node);
@@ -19,6 +20,7 @@
 //! they name.
 
 pub mod build;
+pub mod checks;
 pub mod dimensions;
 pub mod error;
 pub mod lattice;
