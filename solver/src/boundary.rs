@@ -1,7 +1,7 @@
 //! Boundaries: prescribed motions of particle sets and reflecting planes made of
 //! mirror ghosts. Free surfaces need nothing.
 
-use crate::physics::PairView;
+use crate::pair_view::PairView;
 use crate::scene::{MirrorPlane, Motion};
 use crate::tensor::{Tensor, Vector, planar_rotation, reflection};
 

@@ -24,7 +24,7 @@
 //! than half a spacing, about 0.4 h, so the floor only catches a node driven onto
 //! the axis).
 
-use crate::physics::PairView;
+use crate::pair_view::PairView;
 
 /// Which geometry a scene's coordinates stand for.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -8,16 +8,21 @@
 //! |---|---|
 //! | [`scene`] | what the solver is given: particles, materials, packages, boundaries, probes |
 //! | [`state`] | the struct-of-arrays particle state |
-//! | [`simulation`] | the kick-drift-kick step, time-step control, the monitor, energy budget |
+//! | [`simulation`] | the step: integrator, material update, evaluator, time step, monitor, energy budget |
 //! | [`physics`] | the packages (hydro, stress, viscosity, artificial stress) in one fused pair loop |
+//! | [`pair_view`] | the per-particle fields the pair loop reads for both partners |
 //! | [`material`] | equations of state and strength models |
-//! | [`damage`], [`flaws`] | Benz-Asphaug / Grady-Kipp damage growth; Weibull flaw seeding |
+//! | [`damage`], [`flaws`] | Benz-Asphaug / Grady-Kipp damage laws; Weibull flaw seeding |
 //! | [`kernel`], [`neighbours`] | smoothing kernels; the cell-list neighbour search |
-//! | [`geometry`] | planar or axisymmetric (r, z): volume element and hoop terms |
-//! | [`boundary`] | held-velocity sets, mirror planes, the rigid wall |
+//! | [`geometry`] | planar or axisymmetric (r, z), and the ring view of owners and ghosts |
+//! | [`boundary`] | held-velocity sets, mirror planes and their ghosts, the rigid wall |
 //! | [`probe`], [`fragments`] | VISAR-like probes; friends-of-friends fragments |
 //! | [`checkpoint`] | the state a run needs to continue bit for bit |
 //! | [`tensor`] | vectors and tensors of dimension D |
+//!
+//! Imports run one way: `simulation` uses `physics`, which uses `pair_view`, `scene`
+//! and the leaves below them (`material`, `kernel`, `tensor`, ...); no module imports
+//! one above it.
 
 pub mod boundary;
 pub mod checkpoint;
@@ -28,6 +33,7 @@ pub mod geometry;
 pub mod kernel;
 pub mod material;
 pub mod neighbours;
+pub mod pair_view;
 pub mod physics;
 pub mod probe;
 pub mod scene;

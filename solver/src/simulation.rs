@@ -4,9 +4,8 @@
 use crate::boundary::{self, Ghost};
 use crate::geometry::Geometry;
 use crate::neighbours::{NeighbourList, find_neighbours_with_skin_into};
-use crate::physics::{
-    self, Derivative, PairView, Physics, Response, TimeStepVote, hydro, stress, viscosity,
-};
+use crate::pair_view::PairView;
+use crate::physics::{self, Derivative, Physics, Response, TimeStepVote, hydro, stress, viscosity};
 use crate::scene::{DensityUpdate, Scene};
 use crate::state::ParticleState;
 use crate::tensor::{Tensor, Vector};
