@@ -1,0 +1,162 @@
+//! The material update after each kick: plasticity (radial return), the smoothing
+//! length from the density, and damage growth, in one pass over the particles that
+//! evaluates the EOS and the strength model once per particle.
+
+use super::damage_growth::{DamageGrowth, NodeLoad};
+use crate::material::{Material, MeltFloor};
+use crate::physics::{Physics, Response, stress};
+use crate::scene::Scene;
+use crate::state::ParticleState;
+use crate::tensor::Tensor;
+use rayon::prelude::*;
+
+/// What the update keeps from the scene's start.
+pub(crate) struct MaterialUpdate {
+    /// Per material: where the strength model can skip its melt curve.
+    melt_floors: Vec<Option<MeltFloor>>,
+    /// Largest smoothing length allowed: twice the largest initial one.
+    h_cap: f64,
+    /// Axisymmetric geometry: the smallest radius any 1/r is taken at (m).
+    axis_floor: f64,
+}
+
+impl MaterialUpdate {
+    pub(crate) fn new(materials: &[Material], h_cap: f64, axis_floor: f64) -> Self {
+        MaterialUpdate {
+            melt_floors: materials.iter().map(|m| m.strength.melt_floor()).collect(),
+            h_cap,
+            axis_floor,
+        }
+    }
+
+    /// Plasticity, smoothing length and (given `damage_dt`) damage growth of state
+    /// `s`. With `response` it also stores the material response at the updated
+    /// state, which the evaluation then reuses (the shear modulus does not depend on
+    /// the plastic strain; the stored yield stress is the one before this update's
+    /// radial return).
+    pub(crate) fn apply<const D: usize>(
+        &self,
+        physics: &Physics,
+        scene: &Scene<D>,
+        s: &mut ParticleState<D>,
+        response: Option<&mut Vec<Response>>,
+        damage_dt: Option<f64>,
+    ) {
+        let materials = &scene.materials;
+        let plastic = physics.strength && physics.plasticity;
+        let strength = physics.strength;
+        let extent = physics.kernel.extent();
+        let growth = match (damage_dt, physics.damage.as_ref(), scene.flaws.as_ref()) {
+            (Some(dt), Some(options), Some(flaws)) => Some(DamageGrowth {
+                options,
+                flaws,
+                extent,
+                dt,
+            }),
+            _ => None,
+        };
+        let want_response = response.is_some();
+        let need_material = want_response || plastic || growth.is_some();
+        // The sound speed costs two more EOS calls (Mie-Grüneisen): only when used.
+        let need_sound_speed = want_response || growth.is_some();
+        let eta = physics.h_over_spacing;
+        let inv_d = 1.0 / D as f64;
+        let h_cap = self.h_cap;
+        let axisymmetric = physics.axisymmetric;
+        let floor = self.axis_floor;
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let ParticleState {
+            position,
+            mass,
+            density,
+            specific_internal_energy: energy,
+            smoothing_length,
+            deviatoric_stress,
+            plastic_strain,
+            damage: damage_field,
+            material,
+            id,
+            ..
+        } = s;
+        let (position, mass, density, energy, material, id) =
+            (&*position, &*mass, &*density, &*energy, &*material, &*id);
+        let work = |i: usize, sd: &mut Tensor<D>, ep: &mut f64, h: &mut f64, dmg: &mut f64| {
+            let mat = &materials[material[i] as usize];
+            let rho = density[i];
+            let e = energy[i];
+            let (p, c2, g, y) = if need_material {
+                let (p, c2) = if need_sound_speed {
+                    mat.eos.pressure_and_sound_speed2(rho, e)
+                } else {
+                    (mat.eos.pressure(rho, e), 0.0)
+                };
+                let floor = self.melt_floors[material[i] as usize];
+                let (g, y) = mat.strength.modulus_and_yield_above(rho, e, p, *ep, floor);
+                (p, c2, g, y)
+            } else {
+                (0.0, 0.0, 0.0, 0.0)
+            };
+            if plastic {
+                *ep += stress::radial_return(sd, y, g);
+            }
+            // Material with no shear modulus (melted, or a fluid) carries no deviator.
+            if strength && !mat.strength.has_shear() {
+                *sd = Tensor::<D>::zeros();
+            }
+            *h = if axisymmetric {
+                // h from the lattice cell area A = m/(2π r ρ), not from the ring volume.
+                let area = mass[i] / (two_pi * position[i][0].max(floor) * rho);
+                (eta * area.sqrt()).min(h_cap)
+            } else {
+                let v = mass[i] / rho;
+                let from_density = eta
+                    * match D {
+                        1 => v,
+                        2 => v.sqrt(),
+                        _ => v.powf(inv_d),
+                    };
+                // A node on a crack face loses its neighbours and its density falls
+                // without bound: uncapped, its h would reach across the body and the
+                // cell size (set by the largest h) would make the search O(N²).
+                from_density.min(h_cap)
+            };
+            if let Some(growth) = &growth {
+                let node = NodeLoad {
+                    density: rho,
+                    pressure: p,
+                    sound_speed2: c2,
+                    shear_modulus: g,
+                    deviator: &*sd,
+                    plastic_strain: *ep,
+                    smoothing_length: *h,
+                    id: id[i],
+                };
+                *dmg = growth.grown(*dmg, &node);
+            }
+            Response {
+                pressure: p,
+                sound_speed: c2.sqrt(),
+                shear_modulus: g,
+                yield_stress: y,
+            }
+        };
+        let fields = deviatoric_stress
+            .par_iter_mut()
+            .zip(plastic_strain.par_iter_mut())
+            .zip(smoothing_length.par_iter_mut())
+            .zip(damage_field.par_iter_mut())
+            .with_min_len(512);
+        match response {
+            Some(out) => {
+                out.resize(density.len(), Response::default());
+                fields
+                    .zip(out.par_iter_mut())
+                    .enumerate()
+                    .for_each(|(i, ((((sd, ep), h), dmg), r))| *r = work(i, sd, ep, h, dmg));
+            }
+            None => fields.enumerate().for_each(|(i, (((sd, ep), h), dmg))| {
+                work(i, sd, ep, h, dmg);
+            }),
+        }
+    }
+}
