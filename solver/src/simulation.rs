@@ -156,6 +156,7 @@ impl<const D: usize> Simulation<D> {
         // density is final here, so the material response computed with the
         // plasticity is the one the evaluation needs.
         let reuse = !matches!(physics.density, DensityUpdate::Summation);
+        // Clamped particle-steps are counted once, at the end of the step.
         monitor::clamp_density(scene, predicted);
         self.update.apply(
             physics,
