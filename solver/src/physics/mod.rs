@@ -122,6 +122,9 @@ pub struct Derivative<const D: usize> {
 }
 
 impl<const D: usize> Default for Derivative<D> {
+    // Called once per owner by the pair loop, which lives in another module: inline,
+    // so that each codegen unit holds its own copy.
+    #[inline]
     fn default() -> Self {
         Derivative {
             acceleration: Vector::<D>::zeros(),

@@ -14,7 +14,9 @@ const SUM_CHUNK: usize = 2048;
 
 /// Σ_i term(i) of each of N quantities over 0..n, summed in fixed chunks of SUM_CHUNK
 /// and then over the chunks in order: the same additions at any thread count, so a
-/// reported energy does not depend on it.
+/// reported energy does not depend on it. Inline, so that `term` is inlined into the
+/// loop of the caller's codegen unit.
+#[inline]
 pub(crate) fn ordered_sum<const N: usize>(
     n: usize,
     term: impl Fn(usize) -> [f64; N] + Sync,
@@ -42,7 +44,8 @@ pub(crate) fn ordered_sum<const N: usize>(
 
 /// For each of N votes, the smallest finite `dt(i)[k]` and the first particle that has
 /// it (None where no particle votes), over fixed chunks in parallel; the same choice
-/// as a loop replacing its vote when strictly smaller.
+/// as a loop replacing its vote when strictly smaller. Inline, as `ordered_sum`.
+#[inline]
 pub(crate) fn first_smallest_each<const N: usize>(
     n: usize,
     dt: impl Fn(usize) -> [Option<f64>; N] + Sync,
