@@ -4,7 +4,7 @@ speeds and seeds through `shatter run`, and prints the table of fragment counts.
 
 Each run is `shatter --threads 1 run tensile_rod --tier quick --quiet --set ...`;
 its fragments are counted as the acceptance checks count them (validation/src/
-acceptance.rs, `rod_fragment_stats`): pieces of the last fragment table holding
+verification/tensile_rod.rs, `rod_fragment_stats`): pieces of the last fragment table holding
 >= 1 % of the fragments' total mass. The mean fragment length is the rod length
 over that count. A run whose output directory already holds a summary.json is not
 redone, so an interrupted study resumes.
@@ -17,7 +17,7 @@ The disk mode runs the tensile disk (its case file's damage options, quadrant, 2
 at the given n_r with each coupling, seed 1, and prints the fragments >= 1 % of the
 quadrant's fragment mass and their mean mass against Grady-Kipp's rho0 L^2 at the
 areal strain rate 2 v0/R (3.17 kg/m per unit depth, 19.6 fragments in the quadrant;
-validation/src/acceptance.rs, `disk_fragments`).
+validation/src/verification/tensile_disk.rs, `disk_stats`).
 
 Standard library only (no numpy), so it runs wherever shatter builds.
 """

@@ -397,8 +397,7 @@ fn bad_input_keeps_an_existing_output_directory() {
 }
 
 /// A case naming a reference data file is refused when it loads if the file is
-/// missing or malformed, before anything runs (issue 8's catalogue: "a reference
-/// data file missing or malformed").
+/// missing or malformed, before anything runs.
 #[test]
 fn missing_reference_trace() {
     let msg = refuse_case("missing_reference", "validation.references");

@@ -1,4 +1,4 @@
-//! Tensile damage (issue 3): the Weibull flaw statistics of the seeded rod, its
+//! Tensile damage: the Weibull flaw statistics of the seeded rod, its
 //! fragments against Grady-Kipp at 100x25, and their determinism.
 
 use crate::common::{case_file, scratch};
@@ -113,7 +113,7 @@ fn node_local_flaws_pass_kolmogorov_smirnov() {
     }
 }
 
-/// Rod at 100x25 (issue 3): v0 = 100 m/s breaks in more places than v0 = 10 m/s, the
+/// Rod at 100x25: v0 = 100 m/s breaks in more places than v0 = 10 m/s, the
 /// runs stay finite, and the energy budget closes within 1 %.
 #[test]
 fn faster_rod_breaks_in_more_places_and_keeps_its_energy_budget() {

@@ -1,4 +1,4 @@
-//! Faults (issue 8): a killed run resumes from its checkpoint to the bit-identical
+//! Faults: a killed run resumes from its checkpoint to the bit-identical
 //! result, a kill never leaves a torn record file, and an unwritable output
 //! directory is refused before the run starts.
 
@@ -122,7 +122,7 @@ fn unwritable_output_directory_is_refused_before_the_run() {
 
 /// The stability monitor stops a run whose energy drifts past its limit, naming the
 /// step and the drift, and records the outcome; in warn mode the run goes on and
-/// the warning is recorded (issue 8).
+/// the warning is recorded.
 #[test]
 fn energy_drift_stops_the_run_or_warns_by_option() {
     let base = scratch("faults-monitor");

@@ -1,4 +1,4 @@
-//! Taylor anvil (issue 7): an OFHC copper rod (L0 25.4 mm, D0 7.62 mm, Steinberg-Guinan)
+//! Taylor anvil: an OFHC copper rod (L0 25.4 mm, D0 7.62 mm, Steinberg-Guinan)
 //! onto a rigid wall, axisymmetric, quick tier 24 nodes across the radius, against the
 //! recovered rods of Johnson & Cook (1983).
 

@@ -21,6 +21,7 @@ pub mod field_map;
 mod format;
 pub mod html;
 mod style;
+mod ticks;
 
 use std::path::{Path, PathBuf};
 
