@@ -49,3 +49,18 @@ pub fn assert_passed(checks: &[Check], name: &str) {
         c.value, c.reference, c.tolerance, c.note
     );
 }
+
+/// Runs `case` into `dir` on a pool of `threads` worker threads (the determinism
+/// tests run a case at 1 and at 2 and compare the files byte for byte).
+pub fn run_on_threads(
+    case: &shatter_cases::LoadedCase,
+    dir: &std::path::Path,
+    threads: usize,
+) -> shatter::runner::RunOutcome {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| shatter::runner::run_case(case, dir, &shatter::runner::RunOptions::default()))
+        .unwrap()
+}

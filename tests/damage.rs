@@ -4,7 +4,6 @@
 use crate::common::{case_file, scratch};
 use crate::verification::run_quick;
 use shatter::load::load_case;
-use shatter::runner::{RunOptions, run_case};
 
 /// Benz-Asphaug seeding at 100x25: the count law holds to rounding, the flaws-per-node
 /// histogram matches random assignment stopped at full coverage (χ² p > 0.01), and the
@@ -169,12 +168,7 @@ fn rod_fragments_are_identical_at_one_and_two_threads() {
     let mut lists = Vec::new();
     for threads in [1, 2] {
         let dir = scratch(&format!("rod-fragments-{threads}"));
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| run_case(&loaded, &dir, &RunOptions::default()))
-            .unwrap();
+        crate::common::run_on_threads(&loaded, &dir, threads);
         let summary = shatter_validation::read_summary(&dir).unwrap();
         let file = summary.fragments.clone().unwrap();
         lists.push(std::fs::read(dir.join(file)).unwrap());

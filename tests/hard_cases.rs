@@ -129,13 +129,7 @@ fn sod_from_a_jittered_lattice_stays_within_tolerance() {
     let mut files = Vec::new();
     for threads in [1, 2] {
         let d = scratch(&format!("hard-sod-jitter-threads{threads}"));
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        let outcome = pool
-            .install(|| run_case(&loaded, &d, &RunOptions::default()))
-            .unwrap();
+        let outcome = crate::common::run_on_threads(&loaded, &d, threads);
         let last = outcome.summary.snapshots.last().unwrap();
         files.push(std::fs::read(d.join(&last.file)).unwrap());
     }

@@ -162,13 +162,7 @@ fn snapshots_are_bit_identical_at_one_and_two_threads() {
         let mut files = Vec::new();
         for threads in [1, 2] {
             let dir = scratch(&format!("determinism-{case}-{threads}"));
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            let outcome = pool
-                .install(|| run_case(&loaded, &dir, &RunOptions::default()))
-                .unwrap();
+            let outcome = crate::common::run_on_threads(&loaded, &dir, threads);
             assert_eq!(outcome.summary.threads as usize, threads);
             let last = outcome.summary.snapshots.last().unwrap();
             files.push(std::fs::read(dir.join(&last.file)).unwrap());

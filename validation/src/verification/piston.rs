@@ -86,11 +86,6 @@ pub fn piston_reference(
     let solution = problem
         .solve()
         .map_err(|e| rec.missing(format!("a Rankine-Hugoniot solution: {e:?}")))?;
-    let t = rec
-        .summary
-        .snapshots
-        .last()
-        .ok_or_else(|| rec.missing("snapshots"))?
-        .time;
+    let t = rec.last_snapshot_time()?;
     Ok((t, solution))
 }

@@ -92,6 +92,15 @@ impl<'a> Record<'a> {
         Ok((s.time, (self.read_snapshot)(self.dir, s)?))
     }
 
+    /// The time of the last snapshot (s).
+    pub fn last_snapshot_time(&self) -> Result<f64, AcceptanceError> {
+        self.summary
+            .snapshots
+            .last()
+            .map(|s| s.time)
+            .ok_or_else(|| self.missing("snapshots"))
+    }
+
     /// The smallest value of each of `columns` over every snapshot (no node through a
     /// wall or across the axis at any time, not only at the end).
     pub fn minima_over_snapshots<const N: usize>(

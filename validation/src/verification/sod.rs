@@ -94,12 +94,7 @@ pub fn sod_reference_profile(
     let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let params = rec.params::<Params>()?;
     let (left, right, gamma) = states(&rec)?;
-    let t = rec
-        .summary
-        .snapshots
-        .last()
-        .ok_or_else(|| rec.missing("snapshots"))?
-        .time;
+    let t = rec.last_snapshot_time()?;
     Ok((
         t,
         xs.iter()
