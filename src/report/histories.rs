@@ -27,14 +27,14 @@ pub(super) fn histories(
     let ts = scaled(time, tu.1);
     let x_label = format!("time t ({})", tu.0);
     let eu = energy_unit(s.dimension);
-    let e0 = Some(s.energy.initial_total);
+    let e0 = s.energy.initial_total;
     let cols = ["kinetic", "internal", "boundary_work", "total"];
     if cols.iter().all(|c| h.column(c).is_some()) {
         let kin = h.column("kinetic").unwrap();
         let int = h.column("internal").unwrap();
         let work = h.column("boundary_work").unwrap();
         let tot = h.column("total").unwrap();
-        let budget: Vec<f64> = work.iter().map(|w| e0.unwrap_or(tot[0]) + w).collect();
+        let budget: Vec<f64> = work.iter().map(|w| e0 + w).collect();
         let mut series = vec![
             Series::line("kinetic", &ts, kin),
             Series::line("internal", &ts, int),
