@@ -140,13 +140,13 @@ fn run_dim<const D: usize>(
     let scene = shatter_cases::build_scene::<D>(case);
     let flaw_record = match (&scene.flaws, &spec.damage) {
         (Some(flaws), Some(damage)) => {
-            let mut table = CsvTable::new(&["node", "threshold"]);
+            let mut table = CsvTable::new(&shatter_validation::FLAW_COLUMNS);
             for node in 0..scene.particles.len() {
                 for &t in flaws.of(node) {
                     table.row(&[node as f64, t]);
                 }
             }
-            table.write(&out_dir.join("flaws.csv"))?;
+            table.write(&out_dir.join(shatter_validation::FLAWS_FILE))?;
             let spacing = shatter_cases::build::base_spacing(spec).0;
             let volume: f64 = shatter_cases::build::flaw_volumes(
                 &scene.particles,
@@ -183,7 +183,7 @@ fn run_dim<const D: usize>(
         .collect();
     let mut visar: Vec<CsvTable> = probes
         .iter()
-        .map(|_| CsvTable::new(&["time", "velocity"]))
+        .map(|_| CsvTable::new(&shatter_validation::VISAR_COLUMNS))
         .collect();
     let has = |p: PackageName| spec.physics.packages.contains(&p);
     let strength = has(PackageName::DeviatoricStress);
@@ -404,7 +404,7 @@ fn run_dim<const D: usize>(
     }
     history.write(&out_dir.join("history.csv"))?;
     for (p, trace) in probes.iter().zip(&visar) {
-        trace.write(&out_dir.join(format!("visar_{}.csv", p.name)))?;
+        trace.write(&out_dir.join(shatter_validation::visar_file(&p.name)))?;
     }
 
     let wall = wall_before + started.elapsed().as_secs_f64();
@@ -421,7 +421,7 @@ fn run_dim<const D: usize>(
     // (summary.json itself, holding the list, is not in it).
     let mut files = vec!["case.toml".to_string()];
     if flaw_record.is_some() {
-        files.push("flaws.csv".into());
+        files.push(shatter_validation::FLAWS_FILE.into());
     }
     for (k, s) in snapshots.iter().enumerate() {
         files.extend(s.files().into_iter().map(String::from));
@@ -438,7 +438,11 @@ fn run_dim<const D: usize>(
         None
     };
     files.push("history.csv".into());
-    files.extend(probes.iter().map(|p| format!("visar_{}.csv", p.name)));
+    files.extend(
+        probes
+            .iter()
+            .map(|p| shatter_validation::visar_file(&p.name)),
+    );
     let manifest = shatter_validation::manifest::manifest_of(out_dir, &files)?;
     let summary = RunSummary {
         case: spec.case.name.clone(),
@@ -465,7 +469,7 @@ fn run_dim<const D: usize>(
         },
         error: failure.as_ref().map(|f| f.to_string()),
         flaw_volume: flaw_record.map(|(volume, _)| volume),
-        flaws: flaw_record.map(|_| "flaws.csv".to_string()),
+        flaws: flaw_record.map(|_| shatter_validation::FLAWS_FILE.to_string()),
         fragments: last_fragments.clone(),
         history: "history.csv".into(),
         initial_dt: sim.initial_dt,

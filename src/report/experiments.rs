@@ -19,14 +19,10 @@ pub(super) fn tube_visar_overlay(page: &mut Report, ctx: &mut Ctx, run: &Run) {
     let mut owned: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
     let mut notes = Vec::new();
     for p in &t.probes {
-        let Ok(sim) =
-            shatter_validation::read_time_series_csv(run.dir.join(format!("visar_{}.csv", p.name)))
-        else {
+        let Ok((st, sv)) = shatter_validation::read_visar(&run.dir, &p.name) else {
             continue;
         };
-        let (Some(st), Some(sv)) = (sim.column("time"), sim.column("velocity")) else {
-            continue;
-        };
+        let (st, sv) = (&st[..], &sv[..]);
         let Ok(reference) = shatter_validation::reference::read_visar_trace(&p.reference) else {
             continue;
         };

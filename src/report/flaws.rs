@@ -33,20 +33,14 @@ pub(super) fn flaws(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &RunSummary)
     let Some(file) = &s.flaws else {
         return;
     };
-    let table = match shatter_validation::read_time_series_csv(run.dir.join(file)) {
+    let table = match shatter_validation::read_flaws(run.dir.join(file)) {
         Ok(t) => t,
         Err(e) => {
             ctx.note_skip(page, format!("{}: {e}", run.label));
             return;
         }
     };
-    let (Some(node), Some(thresholds)) = (table.column("node"), table.column("threshold")) else {
-        ctx.note_skip(
-            page,
-            format!("{}: flaws file lacks node/threshold columns", run.label),
-        );
-        return;
-    };
+    let (node, thresholds) = (&table.node[..], &table.threshold[..]);
     let damage = s.case_spec.damage.as_ref();
     let k = damage.map(|d| d.weibull_k);
     let m = damage.map(|d| d.weibull_m);

@@ -49,9 +49,10 @@ pub use plate::{
     plate_angular_frequency, plate_period,
 };
 pub use record::{
-    EnergyRecord, ManifestEntry, MonitorRecord, MonitorWarningRecord, Outcome, RecordError,
-    RunSummary, Snapshot, SnapshotReader, SnapshotRef, TimeSeries, read_csv_snapshot,
-    read_snapshot, read_summary, read_time_series_csv,
+    EnergyRecord, FLAW_COLUMNS, FLAWS_FILE, Flaws, ManifestEntry, MonitorRecord,
+    MonitorWarningRecord, Outcome, RecordError, RunSummary, Snapshot, SnapshotReader, SnapshotRef,
+    TimeSeries, VISAR_COLUMNS, read_csv_snapshot, read_flaws, read_snapshot, read_summary,
+    read_time_series_csv, read_visar, visar_file,
 };
 pub use riemann::{GasState, sample, sod_star};
 pub use weibull::{

@@ -51,6 +51,61 @@ pub enum RecordError {
     },
 }
 
+/// The flaw table of a damage run, one row per Weibull flaw: the node that carries
+/// it and its activation strain.
+pub const FLAWS_FILE: &str = "flaws.csv";
+/// The columns of [`FLAWS_FILE`], in order.
+pub const FLAW_COLUMNS: [&str; 2] = ["node", "threshold"];
+/// The columns of a probe's VISAR trace ([`visar_file`]), in order: time (s) and
+/// the velocity the probe records (m/s).
+pub const VISAR_COLUMNS: [&str; 2] = ["time", "velocity"];
+
+/// The file of probe `probe`'s VISAR trace in a run directory.
+pub fn visar_file(probe: &str) -> String {
+    format!("visar_{probe}.csv")
+}
+
+/// A run's Weibull flaws, as [`FLAWS_FILE`] holds them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Flaws {
+    /// The node of each flaw (an index of the initial particles).
+    pub node: Vec<f64>,
+    /// The activation strain of each flaw.
+    pub threshold: Vec<f64>,
+}
+
+/// Reads a flaw table written with [`FLAW_COLUMNS`].
+pub fn read_flaws(path: impl AsRef<Path>) -> Result<Flaws, RecordError> {
+    let [node, threshold] = read_columns(path.as_ref(), FLAW_COLUMNS)?;
+    Ok(Flaws { node, threshold })
+}
+
+/// Reads probe `probe`'s VISAR trace in `run_dir`: (times, velocities).
+pub fn read_visar(run_dir: &Path, probe: &str) -> Result<(Vec<f64>, Vec<f64>), RecordError> {
+    let [t, v] = read_columns(&run_dir.join(visar_file(probe)), VISAR_COLUMNS)?;
+    Ok((t, v))
+}
+
+/// The named columns of the table at `path`, or an error naming the first missing.
+fn read_columns<const N: usize>(
+    path: &Path,
+    names: [&str; N],
+) -> Result<[Vec<f64>; N], RecordError> {
+    let table = read_time_series_csv(path)?;
+    let mut out: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
+    for (o, name) in out.iter_mut().zip(names) {
+        *o = table
+            .column(name)
+            .ok_or_else(|| RecordError::Csv {
+                path: path.to_owned(),
+                line: 1,
+                message: format!("no column `{name}`"),
+            })?
+            .to_vec();
+    }
+    Ok(out)
+}
+
 /// The first columns of every run's `history.csv`, in order (probe velocities follow
 /// as `<probe>_vx`, `<probe>_vy`).
 pub const HISTORY_COLUMNS: [&str; 8] = [

@@ -130,11 +130,7 @@ impl<'a> Record<'a> {
 
     /// A VISAR trace `visar_<probe>.csv` of the run: (times, velocities).
     pub fn visar_trace(&self, probe: &str) -> Result<(Vec<f64>, Vec<f64>), AcceptanceError> {
-        let table = read_time_series_csv(self.dir.join(format!("visar_{probe}.csv")))?;
-        Ok((
-            self.column(&table, "time")?.to_vec(),
-            self.column(&table, "velocity")?.to_vec(),
-        ))
+        Ok(crate::record::read_visar(self.dir, probe)?)
     }
 
     /// Extent along x (m) of body `body`'s shape: a line's [min, max] or a rectangle's x.

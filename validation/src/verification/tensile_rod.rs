@@ -3,7 +3,7 @@
 
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
-use crate::record::{Snapshot, read_csv_snapshot, read_time_series_csv};
+use crate::record::{FLAWS_FILE, Flaws, read_csv_snapshot, read_flaws};
 use serde::Deserialize;
 use shatter_cases::spec::SeedingName;
 use std::path::Path;
@@ -87,8 +87,8 @@ fn rod_fragment_stats(rec: &Record, params: &Params) -> Result<RodFragments, Acc
 }
 
 /// A run's flaws.csv with the flaw volume (m³) and the Weibull k, m it was seeded with.
-fn flaw_table(rec: &Record) -> Result<(Snapshot, f64, f64, f64), AcceptanceError> {
-    let table = read_time_series_csv(rec.dir.join("flaws.csv"))?;
+fn flaw_table(rec: &Record) -> Result<(Flaws, f64, f64, f64), AcceptanceError> {
+    let table = read_flaws(rec.dir.join(FLAWS_FILE))?;
     let volume = rec
         .summary
         .flaw_volume
@@ -104,8 +104,7 @@ fn flaw_table(rec: &Record) -> Result<(Snapshot, f64, f64, f64), AcceptanceError
 pub fn flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64, f64), AcceptanceError> {
     let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let (table, volume, k, m) = flaw_table(&rec)?;
-    let node = rec.column(&table, "node")?;
-    let thresholds = rec.column(&table, "threshold")?;
+    let (node, thresholds) = (&table.node, &table.threshold[..]);
     let deviation = crate::weibull::count_law_max_deviation(thresholds, k, volume, m);
     let n_nodes = rec.summary.n_particles as usize;
     let mut per_node = vec![0usize; n_nodes];
@@ -131,7 +130,7 @@ pub fn flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64, f64), Acceptanc
 pub fn node_local_flaw_statistics(run_dir: &Path) -> Result<(f64, f64, f64), AcceptanceError> {
     let rec = Record::open(run_dir, &read_csv_snapshot)?;
     let (table, volume, k, m) = flaw_table(&rec)?;
-    let thresholds = rec.column(&table, "threshold")?;
+    let thresholds = &table.threshold[..];
     let n_f = f64::from(rec.damage()?.flaws_per_node);
     let n_nodes = rec.summary.n_particles as f64;
     // The nodes that carry flaws (all, unless some materials or the held grips carry
@@ -155,10 +154,8 @@ pub fn failed_node_flaw_selectivity(
 }
 
 fn failed_weak_fraction(rec: &Record) -> Result<Option<(f64, usize)>, AcceptanceError> {
-    let table = read_time_series_csv(rec.dir.join("flaws.csv"))?;
-    let nodes = rec.column(&table, "node")?;
-    let thresholds = rec.column(&table, "threshold")?;
-    let weakest = crate::weibull::weakest_flaw_per_node(nodes, thresholds);
+    let table = read_flaws(rec.dir.join(FLAWS_FILE))?;
+    let weakest = crate::weibull::weakest_flaw_per_node(&table.node, &table.threshold);
     let mut all: Vec<f64> = weakest.values().copied().collect();
     if all.is_empty() {
         return Ok(None);
