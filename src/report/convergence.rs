@@ -49,24 +49,26 @@ pub(super) struct ConvergenceGroup<'a> {
 }
 
 pub(super) fn convergence_groups(runs: &[Run]) -> Vec<ConvergenceGroup<'_>> {
-    let mut keys: Vec<(String, String)> = Vec::new();
-    for r in runs {
-        if let Some(s) = &r.summary {
-            let key = (s.case.clone(), sweep_label(s));
-            if !keys.contains(&key) {
-                keys.push(key);
-            }
+    // Each run's (case, sweep) once: the sweep label reads the case as run.
+    let labelled: Vec<(&Run, (String, String))> = runs
+        .iter()
+        .filter_map(|r| {
+            let s = r.summary.as_ref()?;
+            Some((r, (s.case.clone(), sweep_label(s))))
+        })
+        .collect();
+    let mut keys: Vec<&(String, String)> = Vec::new();
+    for (_, key) in &labelled {
+        if !keys.contains(&key) {
+            keys.push(key);
         }
     }
     keys.into_iter()
         .filter_map(|(case, sweep)| {
-            let group: Vec<&Run> = runs
+            let group: Vec<&Run> = labelled
                 .iter()
-                .filter(|r| {
-                    r.summary
-                        .as_ref()
-                        .is_some_and(|s| s.case == case && sweep_label(s) == sweep)
-                })
+                .filter(|(_, k)| k.0 == *case && k.1 == *sweep)
+                .map(|(r, _)| *r)
                 .collect();
             let mut spacings: Vec<f64> = group
                 .iter()

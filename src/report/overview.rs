@@ -1,6 +1,6 @@
 //! The page's overview: provenance (commit, machine, time, case files) and the cost and outcome of each run.
 
-use super::run::{Run, energy_error};
+use super::run::Run;
 use crate::provenance::cpu;
 use crate::provenance::git_commit;
 use crate::provenance::uname;
@@ -104,7 +104,7 @@ pub(super) fn run_row(r: &Run) -> Vec<String> {
         fmt_sig(s.particle_steps_per_second, 3),
         fmt_sig(per_core, 3),
         format!("{}", s.threads),
-        energy_error(s).map_or("–".into(), |e| fmt_sig(e.abs(), 2)),
+        fmt_sig(s.energy.relative_error.abs(), 2),
         outcome,
     ]
 }

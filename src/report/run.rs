@@ -44,7 +44,3 @@ pub(super) fn sanitize(s: &str) -> String {
         })
         .collect()
 }
-
-pub(super) fn energy_error(s: &RunSummary) -> Option<f64> {
-    Some(s.energy.relative_error)
-}
