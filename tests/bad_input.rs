@@ -285,6 +285,30 @@ fn set_misspelt_validation_key() {
     assert!(line.contains("rod_length"), "{line}");
 }
 
+/// A package's parameter table is read by the package's own type: a misspelt
+/// parameter is refused with the parameters it takes, a key of `[physics]` that names
+/// no package with the keys `[physics]` takes.
+#[test]
+fn set_misspelt_package_parameter() {
+    let line = refuse(
+        "set_misspelt_package_parameter",
+        &case_file("tensile_rod"),
+        &["--set", "physics.artificial_viscosity.alpah=1.5"],
+        Names::Key("physics.artificial_viscosity.alpah"),
+    );
+    assert!(line.contains("alpha") && line.contains("beta"), "{line}");
+    let line = refuse(
+        "set_unknown_physics_key",
+        &case_file("tensile_rod"),
+        &["--set", "physics.artificial_viscositi.alpha=1.5"],
+        Names::Key("physics.artificial_viscositi"),
+    );
+    assert!(
+        line.contains("density") && line.contains("artificial_viscosity"),
+        "{line}"
+    );
+}
+
 /// A `[validation]` kind the harness has no reference for is refused with the kinds.
 #[test]
 fn set_unknown_validation_kind() {

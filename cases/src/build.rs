@@ -4,6 +4,7 @@
 use crate::load::LoadedCase;
 use crate::spec::*;
 use shatter_solver as solver;
+use solver::physics::tensile_damage::{DamageCoupling, FailureStrain, GrowthRadius};
 use solver::{Kernel, Motion, ParticleState, Scene, Tensor, Vector};
 use std::collections::BTreeMap;
 
@@ -340,40 +341,18 @@ pub fn build_scene<const D: usize>(case: &LoadedCase) -> Scene<D> {
     let packages = p
         .packages
         .iter()
-        .map(|name| match name {
-            PackageName::Hydro => solver::Package::Hydro {
+        .map(|&name| match name {
+            PackageName::Hydro => solver::Package::Hydro(solver::Hydro {
                 density: match p.density {
                     DensityName::Continuity => solver::DensityUpdate::Continuity,
                     DensityName::Summation => solver::DensityUpdate::Summation,
                 },
-            },
-            PackageName::DeviatoricStress => solver::Package::DeviatoricStress,
-            PackageName::Plasticity => solver::Package::Plasticity,
-            PackageName::ArtificialViscosity => {
-                solver::Package::ArtificialViscosity(match &p.artificial_viscosity {
-                    Some(v) => solver::ArtificialViscosity {
-                        alpha: v.alpha,
-                        beta: v.beta,
-                        ..Default::default()
-                    },
-                    None => Default::default(),
-                })
-            }
-            PackageName::ArtificialStress => {
-                solver::Package::ArtificialStress(match &p.artificial_stress {
-                    Some(a) => solver::ArtificialStress {
-                        epsilon: a.epsilon,
-                        exponent: a.exponent,
-                    },
-                    None => Default::default(),
-                })
-            }
-            PackageName::Xsph => solver::Package::Xsph {
-                epsilon: p.xsph.as_ref().map_or(0.5, |x| x.epsilon),
-            },
-            PackageName::VelocityGradientCorrection => solver::Package::VelocityGradientCorrection,
+            }),
             PackageName::TensileDamage => solver::Package::TensileDamage(damage_options(spec)),
-            PackageName::SlidingInterfaces => solver::Package::SlidingInterfaces,
+            // Every other package from its `[physics.<name>]` table, checked at load.
+            _ => p
+                .package_from_table(name)
+                .expect("package parameters are checked when the case loads"),
         })
         .collect();
     // A tenth of the finest spacing separates every lattice point in the flaws' keys.
@@ -419,25 +398,25 @@ pub fn build_scene<const D: usize>(case: &LoadedCase) -> Scene<D> {
     }
 }
 
-fn damage_options(spec: &CaseSpec) -> solver::damage::DamageOptions {
+fn damage_options(spec: &CaseSpec) -> solver::TensileDamage {
     let d = spec
         .damage
         .as_ref()
         .expect("validated: tensile_damage needs [damage]");
-    solver::damage::DamageOptions {
+    solver::TensileDamage {
         failure_strain: match d.failure_strain {
-            FailureStrainName::Stress => solver::damage::FailureStrain::Stress,
-            FailureStrainName::PseudoPlastic => solver::damage::FailureStrain::PseudoPlastic,
+            FailureStrainName::Stress => FailureStrain::Stress,
+            FailureStrainName::PseudoPlastic => FailureStrain::PseudoPlastic,
         },
         growth_radius: match d.growth_radius {
-            GrowthRadiusName::KernelExtent => solver::damage::GrowthRadius::KernelExtent,
-            GrowthRadiusName::SmoothingLength => solver::damage::GrowthRadius::SmoothingLength,
-            GrowthRadiusName::ActiveFlawSpacing => solver::damage::GrowthRadius::ActiveFlawSpacing,
+            GrowthRadiusName::KernelExtent => GrowthRadius::KernelExtent,
+            GrowthRadiusName::SmoothingLength => GrowthRadius::SmoothingLength,
+            GrowthRadiusName::ActiveFlawSpacing => GrowthRadius::ActiveFlawSpacing,
         },
         crack_speed_fraction: d.crack_speed_fraction,
         coupling: match d.coupling {
-            CouplingName::None => solver::damage::DamageCoupling::None,
-            CouplingName::PairMax => solver::damage::DamageCoupling::PairMax,
+            CouplingName::None => DamageCoupling::None,
+            CouplingName::PairMax => DamageCoupling::PairMax,
         },
         weibull: Some(solver::flaws::Weibull {
             k: d.weibull_k,

@@ -105,6 +105,29 @@ pub fn validate(
             "\"plasticity\" needs \"deviatoric_stress\"".into(),
         );
     }
+    for &PackageTable(name) in spec.physics.parameters.keys() {
+        let key = format!("physics.{name}");
+        let elsewhere = match name {
+            PackageName::Hydro => Some("physics.density"),
+            PackageName::TensileDamage => Some("the [damage] table"),
+            _ => None,
+        };
+        if let Some(place) = elsewhere {
+            return err(
+                &key,
+                format!("the {name} package takes its parameters from {place}"),
+            );
+        }
+        if let Err(e) = spec.physics.package_from_table(name) {
+            // The error names the parameter within the package's table.
+            let mut e = CaseError::from_value(path, &key, &e);
+            if !e.key.starts_with(&key) {
+                e.key = format!("{key}.{}", e.key);
+            }
+            let line = line_of_key(source, &e.key).or_else(|| line_of_key(source, &key));
+            return Err(e.at_line(line));
+        }
+    }
     for (k, v) in spec.variants.iter().enumerate() {
         let plain = !v.name.is_empty()
             && v.name

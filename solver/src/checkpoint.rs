@@ -194,7 +194,10 @@ mod tests {
     use super::*;
     use crate::kernel::Kernel;
     use crate::material::{Eos, Material, Strength};
-    use crate::scene::{ArtificialViscosity, DensityUpdate, MonitorOptions, Package, Scene};
+    use crate::physics::Package;
+    use crate::physics::artificial_viscosity::ArtificialViscosity;
+    use crate::physics::hydro::{DensityUpdate, Hydro};
+    use crate::scene::{MonitorOptions, Scene};
 
     fn bar() -> Scene<1> {
         let mut p = ParticleState::<1>::default();
@@ -225,11 +228,11 @@ mod tests {
                 },
             }],
             packages: vec![
-                Package::Hydro {
+                Package::Hydro(Hydro {
                     density: DensityUpdate::Continuity,
-                },
-                Package::DeviatoricStress,
-                Package::Plasticity,
+                }),
+                Package::DeviatoricStress(Default::default()),
+                Package::Plasticity(Default::default()),
                 Package::ArtificialViscosity(ArtificialViscosity::default()),
             ],
             kernel: Kernel::CubicSpline,

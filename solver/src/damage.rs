@@ -5,82 +5,11 @@
 //! largest principal tensile stress of the undamaged material over Young's modulus;
 //! with n_act of n_tot flaws active, d(D^(1/3))/dt = n_act c_g / R_s with
 //! c_g = 0.4 c_l, capped by (n_act/n_tot)^(1/3). D never decreases. Damage acts on
-//! the stress in `physics::hydro::total_stress`; with [`DamageCoupling::PairMax`] the
-//! pair loop further scales each pair's damaged stress by [`pair_max_factor`].
+//! the stress in `physics::hydro::total_stress`; with pair-max coupling the pair loop
+//! further scales each pair's damaged stress by [`pair_max_factor`]. The package that
+//! grows damage and its options are `physics::tensile_damage`.
 
-use crate::flaws::Flaws;
 use crate::tensor::{Tensor, symmetric_eigenvalues};
-
-/// Radius R_s over which a crack grows to damage a node.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GrowthRadius {
-    /// The kernel's support radius, extent·h (2h for the cubic spline): Spheral's choice.
-    KernelExtent,
-    /// h itself: miluphcuda's choice (growth twice as fast with the cubic spline), and
-    /// shatter's default: of the two, the tensile rod's fragment count changes less
-    /// between its 100x25 and 200x50 rungs with it (docs/fragmentation-study.md).
-    SmoothingLength,
-    /// The half-spacing of the material's active flaws, R_s = (3 / (4π k ε^m))^(1/3),
-    /// with ε the node's local strain and k, m the material's Weibull law per unit
-    /// volume ([`DamageOptions::weibull`]): the radius of the sphere that each flaw
-    /// active at ε owns. It does not depend on the node size, so the time a crack
-    /// takes to cross it, R_s/c_g, is a property of the material and the strain, as
-    /// in Grady & Kipp's continuum (1980), not of the lattice. The rate is
-    /// d(D^(1/3))/dt = c_g/R_s = c_g (4π k ε^m / 3)^(1/3) once the node's own weakest
-    /// flaw has activated (nucleation stays node-local and random), capped as the
-    /// other radii by (n_act/n_tot)^(1/3).
-    ActiveFlawSpacing,
-}
-
-/// The local strain compared with the flaw thresholds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FailureStrain {
-    /// ε = σ_t/E, the largest principal tensile stress over Young's modulus (Benz &
-    /// Asphaug 1994): a ductile metal at yield never strains past Y/E this way.
-    Stress,
-    /// ε = σ_t/E + ε_p while σ_t > 0: the elastic strain plus the plastic strain, so a
-    /// yielding metal keeps straining towards its flaws (Spheral's pseudo-plastic strain).
-    PseudoPlastic,
-}
-
-/// How the damage of two nodes couples them in the pair loop.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DamageCoupling {
-    /// Each node's stress carries its own damage only: an intact node's stress acts in
-    /// full on a failed neighbour, so a piece separates only once the failed band is
-    /// wider than the kernel support.
-    None,
-    /// Spheral's pair-max coupling (PairMaxDamageNodeCoupling): the damage-reduced
-    /// part of both nodes' stress, and the pair's share of the velocity gradient, are
-    /// scaled by [`pair_max_factor`] of the two nodes' damage, so no stress crosses a
-    /// pair with a failed end.
-    PairMax,
-}
-
-/// Options of the damage package.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DamageOptions {
-    pub failure_strain: FailureStrain,
-    pub growth_radius: GrowthRadius,
-    /// c_g / c_l (0.4: Grady & Kipp).
-    pub crack_speed_fraction: f64,
-    pub coupling: DamageCoupling,
-    /// The material's Weibull law (k per m³, m), needed by
-    /// [`GrowthRadius::ActiveFlawSpacing`].
-    pub weibull: Option<crate::flaws::Weibull>,
-}
-
-impl Default for DamageOptions {
-    fn default() -> Self {
-        DamageOptions {
-            failure_strain: FailureStrain::Stress,
-            growth_radius: GrowthRadius::SmoothingLength,
-            crack_speed_fraction: 0.4,
-            coupling: DamageCoupling::None,
-            weibull: None,
-        }
-    }
-}
 
 /// The pair-max coupling factor of two nodes of damage `di` and `dj`,
 /// f = (1 - D_max)(1 - D_min) + D_min (Spheral, PairMaxDamageNodeCoupling.cc), in
@@ -166,13 +95,6 @@ pub fn grow_at_rate(damage: f64, n_active: usize, n_total: usize, rate: f64, dt:
     }
     let grown = (root + dt * rate).min(cap);
     grown.powi(3).clamp(damage, 1.0)
-}
-
-/// The damage state of a scene: flaws per node.
-#[derive(Clone, Debug)]
-pub struct DamageModel {
-    pub options: DamageOptions,
-    pub flaws: Flaws,
 }
 
 #[cfg(test)]

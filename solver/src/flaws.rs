@@ -13,6 +13,11 @@ use rayon::prelude::*;
 
 /// Weibull flaw distribution n(ε) = k ε^m.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Weibull {
     /// Flaws per m³ (per m² in 2-D, per m in 1-D: per unit of node "volume").
     pub k: f64,

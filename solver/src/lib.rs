@@ -9,7 +9,7 @@
 //! | [`scene`] | what the solver is given: particles, materials, packages, boundaries, probes |
 //! | [`state`] | the struct-of-arrays particle state |
 //! | [`simulation`] | the step: integrator, material update, evaluator, time step, monitor, energy budget |
-//! | [`physics`] | the packages (hydro, stress, viscosity, artificial stress) in one fused pair loop |
+//! | [`physics`] | the physics packages, a file each, their registry and the fused pair loop |
 //! | [`pair_view`] | the per-particle fields the pair loop reads for both partners |
 //! | [`material`] | equations of state and strength models |
 //! | [`damage`], [`flaws`] | Benz-Asphaug / Grady-Kipp damage laws; Weibull flaw seeding |
@@ -20,9 +20,9 @@
 //! | [`checkpoint`] | the state a run needs to continue bit for bit |
 //! | [`tensor`] | vectors and tensors of dimension D |
 //!
-//! Imports run one way: `simulation` uses `physics`, which uses `pair_view`, `scene`
-//! and the leaves below them (`material`, `kernel`, `tensor`, ...); no module imports
-//! one above it.
+//! Imports run one way: `simulation` uses `scene`, which uses `physics`, which uses
+//! `pair_view` and the leaves below them (`material`, `kernel`, `tensor`, ...); no
+//! module imports one above it.
 
 pub mod boundary;
 pub mod checkpoint;
@@ -44,10 +44,12 @@ pub mod tensor;
 pub use geometry::Geometry;
 pub use kernel::Kernel;
 pub use material::{Eos, Material, MieGruneisen, SteinbergGuinan, Strength};
-pub use scene::{
-    ArtificialStress, ArtificialViscosity, DensityUpdate, MirrorPlane, MonitorOptions, Motion,
-    Package, Scene,
-};
+pub use physics::artificial_stress::ArtificialStress;
+pub use physics::artificial_viscosity::ArtificialViscosity;
+pub use physics::hydro::{DensityUpdate, Hydro};
+pub use physics::tensile_damage::TensileDamage;
+pub use physics::{Package, PackageName, Packages, PhysicsPackage};
+pub use scene::{MirrorPlane, MonitorOptions, Motion, Scene};
 pub use simulation::{EnergyBudget, Simulation, SolverError};
 pub use state::ParticleState;
 pub use tensor::{Tensor, Vector};

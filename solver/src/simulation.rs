@@ -7,8 +7,7 @@
 //! | module | what it holds |
 //! |---|---|
 //! | `integrator` | the kick-drift-kick leapfrog and its predicted state |
-//! | `material_update` | plasticity, smoothing length and damage growth after a kick |
-//! | `damage_growth` | a node's damage growth over one step |
+//! | `material_update` | plasticity, smoothing length and damage growth after a kick, in one pass |
 //! | `evaluator` | ghosts, neighbour lists, the pair view and the fused pair loop |
 //! | `verlet` | neighbour lists with a skin |
 //! | `hoop` | the hoop terms of the axisymmetric (r, z) geometry |
@@ -19,7 +18,6 @@
 //! | `scene_checks` | what a scene must satisfy to run |
 //! | `error` | why a run stopped early |
 
-mod damage_growth;
 mod energy;
 mod error;
 mod evaluator;
@@ -36,8 +34,9 @@ pub use energy::EnergyBudget;
 pub use error::SolverError;
 pub use monitor::MonitorWarning;
 
+use crate::physics::hydro::DensityUpdate;
 use crate::physics::{Derivative, Physics, TimeStepVote};
-use crate::scene::{DensityUpdate, Scene};
+use crate::scene::Scene;
 use crate::state::ParticleState;
 use evaluator::Evaluator;
 use integrator::Integrator;
@@ -52,7 +51,8 @@ pub struct Simulation<const D: usize> {
     pub physics: Physics,
     pub time: f64,
     pub step: u64,
-    /// Work done on the particles by prescribed motions since the start.
+    /// Work done on the particles from outside since the start: by prescribed motions
+    /// and by the packages' external forces.
     pub boundary_work: f64,
     /// The vote that set the last time step.
     pub last_vote: TimeStepVote,
@@ -67,7 +67,7 @@ pub struct Simulation<const D: usize> {
     update: MaterialUpdate,
     evaluator: Evaluator<D>,
     monitor: Monitor,
-    /// Power delivered by prescribed motions at the current state.
+    /// Power delivered from outside at the current state.
     boundary_power: f64,
 }
 
@@ -98,7 +98,7 @@ impl<const D: usize> Simulation<D> {
         let update = MaterialUpdate::new(&scene.materials, 2.0 * scene_h_max, axis_floor);
         let mut evaluator = Evaluator::new(axis_floor);
         evaluator.evaluate(&physics, &scene, &mut state, false);
-        let boundary_power = energy::held_power(&state, evaluator.derivatives());
+        let boundary_power = energy::external_power(&physics, &state, evaluator.derivatives());
         let initial_dt = evaluator.next_dt().dt;
         let monitor = Monitor::new(EnergyBudget::of(&state, 0.0));
         monitor::check_finite(&scene, &state, 0, 0.0)?;
@@ -155,7 +155,7 @@ impl<const D: usize> Simulation<D> {
         // The material update of the prediction. With the continuity equation its
         // density is final here, so the material response computed with the
         // plasticity is the one the evaluation needs.
-        let reuse = !matches!(physics.density, DensityUpdate::Summation);
+        let reuse = !matches!(physics.density(), DensityUpdate::Summation);
         // Clamped particle-steps are counted once, at the end of the step.
         monitor::clamp_density(scene, predicted);
         self.update.apply(
@@ -176,8 +176,8 @@ impl<const D: usize> Simulation<D> {
         self.update
             .apply(physics, scene, &mut self.state, None, Some(dt));
 
-        // Boundary work over the step (trapezoidal in the power).
-        let power = energy::held_power(&self.state, self.evaluator.derivatives());
+        // Work from outside over the step (trapezoidal in the power).
+        let power = energy::external_power(physics, &self.state, self.evaluator.derivatives());
         self.boundary_work += 0.5 * dt * (self.boundary_power + power);
         self.boundary_power = power;
         self.time += dt;

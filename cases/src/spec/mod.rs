@@ -18,6 +18,8 @@ pub use damage::*;
 pub use ladder::*;
 pub use material::*;
 pub use output::*;
+/// The physics packages a case can list: the solver's registry.
+pub use shatter_solver::PackageName;
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -213,59 +215,64 @@ impl Default for NumericsSpec {
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
-pub enum PackageName {
-    Hydro,
-    DeviatoricStress,
-    Plasticity,
-    ArtificialViscosity,
-    ArtificialStress,
-    Xsph,
-    VelocityGradientCorrection,
-    TensileDamage,
-    SlidingInterfaces,
-}
-
-#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
 pub enum DensityName {
     Continuity,
     Summation,
 }
 
+/// `[physics]`: the packages, the density update of the hydro package, and each
+/// package's parameters as a table named after it (`[physics.artificial_viscosity]`),
+/// read by the package's own type (`shatter_solver::Package::with_parameters`) when
+/// the case loads. A key that names no package is refused, as a misspelt parameter is.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
 pub struct PhysicsSpec {
     pub packages: Vec<PackageName>,
     #[serde(default = "default_density")]
     pub density: DensityName,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub artificial_viscosity: Option<ViscositySpec>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub artificial_stress: Option<ArtificialStressSpec>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub xsph: Option<XsphSpec>,
+    /// Each package's parameters, in registry order.
+    #[serde(flatten)]
+    pub parameters: BTreeMap<PackageTable, toml::Value>,
+}
+
+/// A key of `[physics]` besides `packages` and `density`: the name of a package,
+/// whose parameters the table under it holds. Any other key is refused as unknown,
+/// naming the keys `[physics]` takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(transparent)]
+pub struct PackageTable(pub PackageName);
+
+impl<'de> Deserialize<'de> for PackageTable {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        static KEYS: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+        let name = String::deserialize(d)?;
+        PackageName::from_name(&name)
+            .map(PackageTable)
+            .ok_or_else(|| {
+                let keys = KEYS.get_or_init(|| {
+                    ["packages", "density"]
+                        .into_iter()
+                        .chain(PackageName::ALL.iter().map(|n| n.as_str()))
+                        .collect()
+                });
+                serde::de::Error::unknown_field(&name, keys)
+            })
+    }
 }
 
 fn default_density() -> DensityName {
     DensityName::Continuity
 }
 
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct ViscositySpec {
-    pub alpha: f64,
-    pub beta: f64,
-}
-
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct ArtificialStressSpec {
-    pub epsilon: f64,
-    pub exponent: f64,
-}
-
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct XsphSpec {
-    pub epsilon: f64,
+impl PhysicsSpec {
+    /// The package `name` with the parameters of its `[physics.<name>]` table (its
+    /// defaults without one).
+    pub fn package_from_table(
+        &self,
+        name: PackageName,
+    ) -> Result<shatter_solver::Package, toml::de::Error> {
+        match self.parameters.get(&PackageTable(name)) {
+            Some(t) => shatter_solver::Package::with_parameters(name, t.clone()),
+            None => Ok(shatter_solver::Package::with_defaults(name)),
+        }
+    }
 }

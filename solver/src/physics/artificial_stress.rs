@@ -1,9 +1,35 @@
-//! Artificial stress against the tensile instability (Monaghan 2000; Gray, Monaghan &
-//! Swift 2001, CMAME 190:6641): R = -ε σ⁺ in the principal frame, rotated back, so
-//! that particles under tension repel at close range by f_ij^n (R_i + R_j).
+//! The artificial stress package: artificial stress against the tensile instability
+//! (Monaghan 2000; Gray, Monaghan & Swift 2001, CMAME 190:6641): R = -ε σ⁺ in the
+//! principal frame, rotated back, so that particles under tension repel at close
+//! range by f_ij^n (R_i + R_j).
 
-use crate::scene::ArtificialStress;
+use super::PhysicsPackage;
 use crate::tensor::{Tensor, symmetric_eigen, symmetric_eigenvalues};
+
+/// Gray, Monaghan & Swift (2001) artificial stress against the tensile instability.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
+pub struct ArtificialStress {
+    pub epsilon: f64,
+    pub exponent: f64,
+}
+
+impl Default for ArtificialStress {
+    fn default() -> Self {
+        ArtificialStress {
+            epsilon: 0.3,
+            exponent: 4.0,
+        }
+    }
+}
+
+impl PhysicsPackage for ArtificialStress {
+    const NAME: &'static str = "artificial_stress";
+}
 
 /// R for a particle of total stress σ (tension positive): R'_aa = -ε σ'_aa where
 /// σ'_aa > 0, zero otherwise (the caller divides by ρ²).

@@ -1,9 +1,49 @@
-//! Hydrodynamics: the total stress that the momentum and energy equations use, and
-//! the Courant time step on the longitudinal sound speed.
+//! The hydro package: continuity (or summed) density, momentum and energy with the
+//! EOS pressure; the total stress that the momentum and energy equations use, and the
+//! Courant time step on the longitudinal sound speed.
 
-use super::{Physics, Response};
+use super::{Packages, Physics, PhysicsPackage, Response, Setting};
+use crate::geometry::Geometry;
 use crate::state::ParticleState;
 use crate::tensor::Tensor;
+
+/// How density is obtained.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum DensityUpdate {
+    /// Integrate dρ/dt = Σ m_j v_ij·∇W_ij (free surfaces need no correction).
+    #[default]
+    Continuity,
+    /// ρ_i = Σ m_j W_ij each evaluation (gas dynamics).
+    Summation,
+}
+
+/// Continuity (or summed density), momentum and energy with the EOS pressure.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
+pub struct Hydro {
+    pub density: DensityUpdate,
+}
+
+impl PhysicsPackage for Hydro {
+    const NAME: &'static str = "hydro";
+
+    fn refusal(&self, setting: &Setting<'_>, _: &Packages) -> Option<String> {
+        (setting.geometry == Geometry::Axisymmetric && self.density == DensityUpdate::Summation)
+            .then(|| {
+                "axisymmetric geometry: summed density is not implemented; use the continuity equation"
+                    .into()
+            })
+    }
+}
 
 /// The pressure that damaged material carries: compression in full, tension reduced by
 /// the intact fraction `intact` = 1 - D.
@@ -27,7 +67,7 @@ pub fn total_stress<const D: usize>(
 ) -> Tensor<D> {
     let intact = 1.0 - state.damage[i];
     let mut sigma = Tensor::<D>::identity() * (-damaged_pressure(pressure, intact));
-    if physics.strength {
+    if physics.strength() {
         sigma += state.deviatoric_stress[i] * intact;
     }
     sigma
@@ -44,7 +84,7 @@ pub fn damaged_stress<const D: usize>(
 ) -> Tensor<D> {
     let intact = 1.0 - state.damage[i];
     let mut reduced = Tensor::<D>::identity() * (-pressure.min(0.0));
-    if physics.strength {
+    if physics.strength() {
         reduced += state.deviatoric_stress[i];
     }
     reduced * intact
@@ -60,7 +100,7 @@ pub fn out_of_plane_stress<const D: usize>(
 ) -> f64 {
     let intact = 1.0 - state.damage[i];
     let p = damaged_pressure(pressure, intact);
-    let deviator = if physics.strength {
+    let deviator = if physics.strength() {
         crate::tensor::out_of_plane_deviator(&state.deviatoric_stress[i]).0 * intact
     } else {
         0.0

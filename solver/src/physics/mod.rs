@@ -1,99 +1,158 @@
 //! The physics packages and the pair loop that evaluates them together.
 //!
-//! Each package lives in its own file with its per-particle and per-pair terms and
-//! its time-step vote. An evaluation runs one pre-pass over the owners (`owners`:
-//! material response and the owner part of the pair view), one pair loop over the
-//! neighbour lists (`pair_loop`: every term of every active package fused, so the
-//! kernel is evaluated once per pair) and the per-particle terms that follow from the
-//! sums. Sums run over each particle's sorted neighbour list, so results are
-//! identical at any thread count.
+//! Each package is one file: its parameters (a type implementing [`PhysicsPackage`]),
+//! the scenes it refuses, its per-pair terms, its per-particle finish, its time-step
+//! vote and its work after a kick. The registry below lists them, one line each,
+//! and makes the [`Package`] enum a scene lists, the [`PackageName`] case files
+//! write and the [`Packages`] slots the solver reads (the macro is in `registry`).
+//!
+//! An evaluation runs one pre-pass over the owners (`owners`: material response and
+//! the owner part of the pair view), one pair loop over the neighbour lists
+//! (`pair_loop`: every term of every active package fused, so the kernel is
+//! evaluated once per pair) and the per-particle terms that follow from the sums
+//! (each package's `finish`). The packages are composed statically: the pair loop
+//! reads each one's slot, so a package that is off costs a branch per pair at most.
+//! Sums run over each particle's sorted neighbour list, so results are identical at
+//! any thread count.
+//!
+//! | package | file |
+//! |---|---|
+//! | `hydro` | continuity or summed density, momentum, energy; the Courant step |
+//! | `deviatoric_stress` | the Jaumann rate of the deviator |
+//! | `plasticity` | von Mises radial return |
+//! | `artificial_viscosity` | Monaghan-Gingold viscosity and its time step |
+//! | `artificial_stress` | the tensile-instability repulsion |
+//! | `xsph` | XSPH advection velocity |
+//! | `velocity_gradient_correction` | the renormalised velocity gradient |
+//! | `tensile_damage` | Benz-Asphaug / Grady-Kipp damage growth and its coupling |
+//! | `sliding_interfaces` | frictionless contact between materials |
 
-pub mod artificial_stress;
-pub mod hydro;
+#[macro_use]
+mod registry;
 mod owners;
 mod pair_loop;
-pub mod stress;
 mod summation;
-pub mod viscosity;
+
+// The registry: one line per package, its module and its type (`PhysicsPackage`).
+// The order is that of the dispatch (`finish`, `refusal`) and of the case file's
+// parameter tables.
+packages! {
+    hydro::Hydro,
+    deviatoric_stress::DeviatoricStress,
+    plasticity::Plasticity,
+    artificial_viscosity::ArtificialViscosity,
+    artificial_stress::ArtificialStress,
+    xsph::Xsph,
+    velocity_gradient_correction::VelocityGradientCorrection,
+    tensile_damage::TensileDamage,
+    sliding_interfaces::SlidingInterfaces,
+}
 
 pub use owners::{fill_owner_view, material_response, material_response_into, par_copy};
 pub use pair_loop::{pair_loop, pair_loop_into};
 pub use summation::summation_density;
 
+use crate::flaws::Flaws;
+use crate::geometry::Geometry;
 use crate::kernel::Kernel;
-use crate::scene::{ArtificialStress, ArtificialViscosity, DensityUpdate, Package};
+use crate::state::ParticleState;
 use crate::tensor::{Tensor, Vector};
+use hydro::DensityUpdate;
 
-/// The packages of a scene, resolved into switches for the pair loop.
+/// What every physics package provides besides its terms in the fused pair loop.
+/// Each method has a default that does nothing, so a package states only what it does.
+pub trait PhysicsPackage: Clone + std::fmt::Debug + PartialEq + Default + Send + Sync {
+    /// The package's name, as case files and messages write it.
+    const NAME: &'static str;
+
+    /// Why the package cannot run in `setting` with the other `packages`, if it cannot.
+    fn refusal(&self, _setting: &Setting<'_>, _packages: &Packages) -> Option<String> {
+        None
+    }
+
+    /// Adds the package's per-particle terms to an owner's derivatives `d`, after the
+    /// pair sums and the geometry's own terms.
+    #[inline]
+    fn finish<const D: usize>(&self, _d: &mut Derivative<D>, _owner: &Owner<'_, D>) {}
+
+    /// Power the package delivers to the particles from outside (W), counted in the
+    /// energy budget as the work of prescribed motions is; `None` when it does no work.
+    fn external_power<const D: usize>(&self, _s: &ParticleState<D>) -> Option<f64> {
+        None
+    }
+}
+
+/// What a package's compatibility check sees of a scene.
+#[derive(Clone, Copy, Debug)]
+pub struct Setting<'a> {
+    pub dimension: usize,
+    pub geometry: Geometry,
+    pub particles: usize,
+    pub flaws: Option<&'a Flaws>,
+}
+
+/// One owner particle as a package's `finish` sees it.
+pub struct Owner<'a, const D: usize> {
+    pub state: &'a ParticleState<D>,
+    pub response: &'a Response,
+    pub index: usize,
+    /// The (r, z) geometry; its hoop terms are already in the derivatives.
+    pub axisymmetric: bool,
+    /// The smallest radius any 1/r is taken at (m), in (r, z).
+    pub axis_floor: f64,
+}
+
+/// The packages of a scene and the numerics every package shares.
 #[derive(Clone, Debug)]
 pub struct Physics {
     pub kernel: Kernel,
-    pub density: DensityUpdate,
-    pub strength: bool,
-    pub plasticity: bool,
-    pub viscosity: Option<ArtificialViscosity>,
-    pub artificial_stress: Option<ArtificialStress>,
-    pub xsph: Option<f64>,
-    pub gradient_correction: bool,
-    pub damage: Option<crate::damage::DamageOptions>,
     pub h_over_spacing: f64,
     pub cfl: f64,
     /// Area-weighted (r, z) pair view (see `geometry`); set from the scene.
     pub axisymmetric: bool,
-    /// Pairs of two materials exchange compressive pressure only (`Package::SlidingInterfaces`).
-    pub sliding_interfaces: bool,
+    pub packages: Packages,
 }
 
 impl Physics {
-    /// Whether the pair loop couples the damage of the two nodes (pair-max).
-    #[inline]
-    pub fn pair_max_coupling(&self) -> bool {
-        matches!(
-            self.damage,
-            Some(crate::damage::DamageOptions {
-                coupling: crate::damage::DamageCoupling::PairMax,
-                ..
-            })
-        )
-    }
-
     pub fn from_packages(
         packages: &[Package],
         kernel: Kernel,
         h_over_spacing: f64,
         cfl: f64,
     ) -> Self {
-        let mut p = Physics {
+        Physics {
             kernel,
-            density: DensityUpdate::Continuity,
-            strength: false,
-            plasticity: false,
-            viscosity: None,
-            artificial_stress: None,
-            xsph: None,
-            gradient_correction: false,
-            damage: None,
             h_over_spacing,
             cfl,
             axisymmetric: false,
-            sliding_interfaces: false,
-        };
-        for pkg in packages {
-            match pkg {
-                Package::Hydro { density } => p.density = *density,
-                Package::DeviatoricStress => p.strength = true,
-                Package::Plasticity => p.plasticity = true,
-                Package::ArtificialViscosity(av) => p.viscosity = Some(*av),
-                Package::ArtificialStress(s) => p.artificial_stress = Some(*s),
-                Package::Xsph { epsilon } => p.xsph = Some(*epsilon),
-                Package::VelocityGradientCorrection => p.gradient_correction = true,
-                Package::TensileDamage(options) => p.damage = Some(*options),
-                Package::SlidingInterfaces => p.sliding_interfaces = true,
-            }
+            packages: Packages::from_list(packages),
         }
-        p
+    }
+
+    /// How density is obtained (the continuity equation without the hydro package).
+    #[inline]
+    pub fn density(&self) -> DensityUpdate {
+        self.packages
+            .hydro
+            .map_or(DensityUpdate::Continuity, |h| h.density)
+    }
+
+    /// Whether particles carry a deviatoric stress.
+    #[inline]
+    pub fn strength(&self) -> bool {
+        self.packages.deviatoric_stress.is_some()
+    }
+
+    /// Whether the pair loop couples the damage of the two nodes (pair-max).
+    #[inline]
+    pub fn pair_max_coupling(&self) -> bool {
+        self.packages
+            .tensile_damage
+            .as_ref()
+            .is_some_and(tensile_damage::TensileDamage::pair_max)
     }
 }
+
 /// Material response of one owner particle at the evaluated state.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Response {

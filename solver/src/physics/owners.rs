@@ -63,7 +63,7 @@ pub fn fill_owner_view<const D: usize>(
         .par_iter_mut()
         .zip(response)
         .for_each(|(c, r)| *c = r.sound_speed);
-    if physics.sliding_interfaces {
+    if physics.packages.sliding_interfaces.is_some() {
         view.resize_interfaces(view.position.len());
         par_copy(&mut view.material[..n], &state.material);
         view.contact_pressure_over_rho2[..n]
@@ -99,7 +99,7 @@ pub fn fill_owner_view<const D: usize>(
             let rho2 = density[i] * density[i];
             // With summed density the stress term carries 1/Ω (grad-h SPH).
             *s = sigma / (rho2 * grad_h[i]);
-            *r = match physics.artificial_stress {
+            *r = match physics.packages.artificial_stress {
                 Some(a) => artificial_stress::repulsive_term(&a, &sigma) / rho2,
                 None => Tensor::<D>::zeros(),
             };

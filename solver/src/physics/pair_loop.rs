@@ -3,11 +3,13 @@
 //! compiled for AVX-512, AVX2 and the baseline instruction set, chosen at run time;
 //! the three give bit-identical sums.
 
-use super::{Derivative, Physics, stress, viscosity};
-use crate::kernel::Kernel;
+use super::hydro::DensityUpdate;
+use super::{
+    Derivative, Physics, artificial_viscosity as viscosity, sliding_interfaces,
+    velocity_gradient_correction,
+};
 use crate::neighbours::NeighbourList;
 use crate::pair_view::PairView;
-use crate::scene::DensityUpdate;
 use crate::tensor::{Tensor, Vector};
 use rayon::prelude::*;
 
@@ -42,16 +44,17 @@ pub fn pair_loop_into<const D: usize>(
         .zip(view.mass.par_iter().zip(view.density.par_iter()))
         .with_min_len(4096)
         .for_each(|(v, (m, rho))| *v = m / rho);
-    if physics.sliding_interfaces {
-        interface_normals(physics.kernel, view, neighbours, n_owners);
+    if physics.packages.sliding_interfaces.is_some() {
+        sliding_interfaces::interface_normals(physics.kernel, view, neighbours, n_owners);
     }
     let view = &*view;
     let kernel = physics.kernel;
     let extent = kernel.extent();
     let inv_w_ref = physics
+        .packages
         .artificial_stress
         .map(|_| 1.0 / kernel.value(1.0 / physics.h_over_spacing, 1.0, D));
-    let grad_h = physics.density == DensityUpdate::Summation;
+    let grad_h = physics.density() == DensityUpdate::Summation;
     let sums = PairSums {
         physics,
         view,
@@ -166,6 +169,9 @@ impl<const D: usize> PairSums<'_, D> {
             pair_max,
         } = *self;
         let kernel = physics.kernel;
+        let sliding = physics.packages.sliding_interfaces.is_some();
+        let correct_gradient = physics.packages.velocity_gradient_correction.is_some();
+        let xsph = physics.packages.xsph;
         let mut d = Derivative::<D>::default();
         let (xi, vi, hi, rhoi) = (
             view.position[i],
@@ -201,7 +207,7 @@ impl<const D: usize> PairSums<'_, D> {
             let vij: Vector<D> = vi - view.velocity[j];
             let mj = view.mass[j];
             let rhoj = view.density[j];
-            let interface = physics.sliding_interfaces && view.material[i] != view.material[j];
+            let interface = sliding && view.material[i] != view.material[j];
             // Pair-max coupling: the pair keeps the fraction f of both nodes' damaged
             // stress and of its share of the velocity gradient; 1 - f of the damaged
             // stress is taken off below.
@@ -258,7 +264,7 @@ impl<const D: usize> PairSums<'_, D> {
             } else {
                 ti + view.stress_over_rho2[j]
             };
-            if let Some(av) = &physics.viscosity {
+            if let Some(av) = &physics.packages.artificial_viscosity {
                 let mean_sound_speed = 0.5 * (view.sound_speed[i] + view.sound_speed[j]);
                 let (pi, mu) = if physics.axisymmetric {
                     // Π on the physical densities ρ = η'/r, weighted by |μ_j|/r̄ (a
@@ -288,7 +294,7 @@ impl<const D: usize> PairSums<'_, D> {
                 d.max_mu = d.max_mu.max(mu);
             }
             if let (Some(a), Some(inv_w_ref), false) =
-                (&physics.artificial_stress, inv_w_ref, interface)
+                (&physics.packages.artificial_stress, inv_w_ref, interface)
             {
                 // W(Δp) at this pair's h: w_ref was computed at h = 1.
                 let f = w * h.powi(D as i32) * inv_w_ref;
@@ -329,19 +335,19 @@ impl<const D: usize> PairSums<'_, D> {
                 d.density_rate += mj * vij.dot(&grad);
                 raw_gradient -= vij * grad.transpose() * vj;
             }
-            if physics.gradient_correction {
+            if correct_gradient {
                 renormalisation -= rij * grad.transpose() * vj;
             }
-            if physics.xsph.is_some() {
+            if xsph.is_some() {
                 d.xsph -= vij * (mj * w / (0.5 * (rhoi + rhoj)));
             }
         }
         d.neighbours = count;
-        if let Some(eps) = physics.xsph {
-            d.xsph *= eps;
+        if let Some(x) = xsph {
+            d.xsph *= x.epsilon;
         }
-        d.velocity_gradient = if physics.gradient_correction {
-            stress::corrected_gradient(&raw_gradient, &renormalisation)
+        d.velocity_gradient = if correct_gradient {
+            velocity_gradient_correction::corrected_gradient(&raw_gradient, &renormalisation)
         } else {
             raw_gradient
         };
@@ -349,61 +355,16 @@ impl<const D: usize> PairSums<'_, D> {
     }
 }
 
-/// Interface normals of the owners that have a partner of another material: the
-/// outward normal of the node's own body, g_i = -Σ_j V_j ∇_i W_ij over partners of
-/// its own material (the gradient of its colour function), which points towards the
-/// interface. Taken from the node's own material, which does not slip past it, the
-/// normal stays put while the other lattice passes; one taken from the other
-/// material tilts back and forth at the passing frequency and leaks slip into the
-/// normal approach. Zero for nodes away from interfaces.
-fn interface_normals<const D: usize>(
-    kernel: Kernel,
-    view: &mut PairView<D>,
-    neighbours: &NeighbourList,
-    n_owners: usize,
-) {
-    let extent = kernel.extent();
-    let mut normals = std::mem::take(&mut view.interface_normal);
-    normals.resize(view.position.len(), Vector::<D>::zeros());
-    let v = &*view;
-    normals[..n_owners]
-        .par_iter_mut()
-        .with_min_len(512)
-        .enumerate()
-        .for_each(|(i, n)| {
-            // (r, h̄) of a partner within the support.
-            let within = |j: usize| {
-                let r = (v.position[i] - v.position[j]).norm();
-                let h = 0.5 * (v.smoothing_length[i] + v.smoothing_length[j]);
-                (r > 0.0 && r < extent * h).then_some((r, h))
-            };
-            // Most nodes face no other material: one cheap scan settles them.
-            let faces_another = neighbours
-                .of(i)
-                .iter()
-                .any(|&j| v.material[j as usize] != v.material[i] && within(j as usize).is_some());
-            let mut outward = Vector::<D>::zeros();
-            if faces_another {
-                for &j in neighbours.of(i) {
-                    let j = j as usize;
-                    if v.material[j] != v.material[i] {
-                        continue;
-                    }
-                    let Some((r, h)) = within(j) else { continue };
-                    let (_, dw) = kernel.value_and_derivative(r, h, D);
-                    outward -= (v.position[i] - v.position[j]) * (v.volume[j].abs() * dw / r);
-                }
-            }
-            *n = outward;
-        });
-    view.interface_normal = normals;
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernel::Kernel;
     use crate::neighbours::find_neighbours;
-    use crate::scene::{ArtificialStress, ArtificialViscosity};
+    use crate::physics::artificial_stress::ArtificialStress;
+    use crate::physics::artificial_viscosity::ArtificialViscosity;
+    use crate::physics::hydro::Hydro;
+    use crate::physics::tensile_damage::{DamageCoupling, TensileDamage};
+    use crate::physics::xsph::Xsph;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -429,8 +390,8 @@ mod tests {
     /// Pair-max coupling on a view: random damage (a quarter of the nodes failed)
     /// and a damaged part of each node's stress.
     fn couple<const D: usize>(physics: &mut Physics, view: &mut PairView<D>, seed: u64) {
-        physics.damage = Some(crate::damage::DamageOptions {
-            coupling: crate::damage::DamageCoupling::PairMax,
+        physics.packages.tensile_damage = Some(TensileDamage {
+            coupling: DamageCoupling::PairMax,
             ..Default::default()
         });
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -456,18 +417,20 @@ mod tests {
         let mut view = random_view::<D>(n, 7 + D as u64);
         let neighbours = find_neighbours(&view.position, &view.smoothing_length, n, 2.0);
         let mut physics = Physics::from_packages(&[], Kernel::WendlandC4, 1.3, 0.3);
-        physics.density = if grad_h {
-            DensityUpdate::Summation
-        } else {
-            DensityUpdate::Continuity
-        };
-        physics.viscosity = Some(ArtificialViscosity::default());
-        physics.artificial_stress = Some(ArtificialStress {
+        physics.packages.hydro = Some(Hydro {
+            density: if grad_h {
+                DensityUpdate::Summation
+            } else {
+                DensityUpdate::Continuity
+            },
+        });
+        physics.packages.artificial_viscosity = Some(ArtificialViscosity::default());
+        physics.packages.artificial_stress = Some(ArtificialStress {
             epsilon: 0.3,
             exponent,
         });
-        physics.xsph = Some(0.5);
-        physics.gradient_correction = true;
+        physics.packages.xsph = Some(Xsph { epsilon: 0.5 });
+        physics.packages.velocity_gradient_correction = Some(Default::default());
         if coupled {
             couple(&mut physics, &mut view, 3);
         }
@@ -553,7 +516,7 @@ mod tests {
             view.stress_over_rho2[i] = view.damaged_stress_over_rho2[i];
         }
         if !coupled {
-            physics.damage = None;
+            physics.packages.tensile_damage = None;
         }
         let neighbours = find_neighbours(&view.position, &view.smoothing_length, n, 2.0);
         let d = pair_loop(&physics, &mut view.clone(), &neighbours, n);

@@ -1,12 +1,13 @@
 //! The energy budget: kinetic and internal energy of the particles, and the power
-//! that prescribed motions deliver through the boundary.
+//! delivered from outside: by prescribed motions through the boundary and by the
+//! packages' external forces.
 
 use super::reductions::ordered_sum;
-use crate::physics::Derivative;
+use crate::physics::{Derivative, Physics};
 use crate::state::{FREE, ParticleState};
 
-/// Energy of the particles and the work boundaries have done on them (J, per unit
-/// depth in 2-D and per unit area in 1-D).
+/// Energy of the particles and the work done on them from outside, by boundaries and
+/// external forces (J, per unit depth in 2-D and per unit area in 1-D).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct EnergyBudget {
     pub kinetic: f64,
@@ -49,4 +50,18 @@ pub(crate) fn held_power<const D: usize>(
         }
     });
     p
+}
+
+/// Power delivered from outside: by prescribed motions (`held_power`) and by the
+/// active packages' external forces.
+pub(crate) fn external_power<const D: usize>(
+    physics: &Physics,
+    s: &ParticleState<D>,
+    derivatives: &[Derivative<D>],
+) -> f64 {
+    let held = held_power(s, derivatives);
+    match physics.packages.external_power(s) {
+        Some(p) => held + p,
+        None => held,
+    }
 }

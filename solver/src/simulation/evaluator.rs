@@ -9,10 +9,10 @@ use super::verlet::VerletList;
 use crate::boundary::{self, Ghost};
 use crate::geometry;
 use crate::pair_view::PairView;
-use crate::physics::{self, Derivative, Physics, Response, TimeStepVote, stress};
-use crate::scene::{DensityUpdate, Scene};
+use crate::physics::hydro::DensityUpdate;
+use crate::physics::{self, Derivative, Owner, Physics, Response, TimeStepVote};
+use crate::scene::Scene;
 use crate::state::ParticleState;
-use crate::tensor::Tensor;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -119,7 +119,7 @@ impl<const D: usize> Evaluator<D> {
         }
         boundary::mirror_into_view(&scene.mirrors, &ghosts, n, &mut self.view);
         self.lists.update(n, &ghosts, &self.view, extent);
-        if physics.density == DensityUpdate::Summation {
+        if physics.density() == DensityUpdate::Summation {
             let summed =
                 physics::summation_density(physics.kernel, &self.view, self.lists.neighbours(), n);
             for (i, (rho, omega)) in summed.into_iter().enumerate() {
@@ -141,11 +141,10 @@ impl<const D: usize> Evaluator<D> {
         }
         let mut derivs = std::mem::take(&mut self.derivatives);
         let (response, floor) = (&self.response, self.axis_floor);
-        let damaged_continuity = physics.damage.is_some();
         let pairs_within_support = AtomicUsize::new(0);
         // The per-particle terms that follow from the pair sums, finished per chunk
-        // while it is in cache: the hoop terms of the axisymmetric geometry, the
-        // density rate of failed nodes and the Jaumann stress rate.
+        // while it is in cache: the hoop terms of the axisymmetric geometry, then each
+        // package's (the Jaumann stress rate, the density rate of failed nodes).
         let s = &*s;
         let finish = |first: usize, chunk: &mut [Derivative<D>]| {
             let mut pairs = 0;
@@ -154,9 +153,15 @@ impl<const D: usize> Evaluator<D> {
                 pairs += d.neighbours as usize;
                 if axisymmetric {
                     add_hoop_terms(d, physics, s, response, i, floor);
-                } else {
-                    add_planar_terms(d, physics, s, response, i, damaged_continuity);
                 }
+                let owner = Owner {
+                    state: s,
+                    response: &response[i],
+                    index: i,
+                    axisymmetric,
+                    axis_floor: floor,
+                };
+                physics.packages.finish(d, &owner);
             }
             // An integer sum: the same in any order.
             pairs_within_support.fetch_add(pairs, Ordering::Relaxed);
@@ -196,41 +201,5 @@ impl<const D: usize> Evaluator<D> {
                     .fold(f64::INFINITY, f64::min)
             })
             .reduce(|| f64::INFINITY, f64::min)
-    }
-}
-
-/// Completes owner `i`'s derivatives `d` in planar geometry: the density rate of a
-/// failed node (with damage, `damaged_continuity`) and the Jaumann stress rate.
-#[inline]
-fn add_planar_terms<const D: usize>(
-    d: &mut Derivative<D>,
-    physics: &Physics,
-    s: &ParticleState<D>,
-    response: &[Response],
-    i: usize,
-    damaged_continuity: bool,
-) {
-    if damaged_continuity && s.damage[i] >= 1.0 {
-        // A failed node (D = 1) is crack material, bonded to nothing: as at a
-        // material interface, it keeps its own density scale, ρ_i ∇·v (Spheral's
-        // form, that of the (r, z) hoop terms), rather than Σ_j m_j v_ij·∇W_ij,
-        // which is set by the neighbours' densities and, once the failed node's
-        // density is far below theirs, takes more than its density in one step (a
-        // failed grip node among separating failed neighbours fell to a negative
-        // density, docs/fragmentation-study.md). ρ_i ∇·v only scales the density,
-        // so it never crosses zero while |∇·v| dt / 2 < 1, which the Courant step
-        // keeps. Partly damaged nodes still carry (1 - D) of their bonds and keep the
-        // continuum form (switching them too broke the flyer strip's energy budget;
-        // measured in docs/fragmentation-study.md).
-        let rho = s.density[i];
-        d.density_rate = -rho * (d.velocity_gradient.trace() + d.interface_divergence);
-    }
-    if physics.strength {
-        let g = response[i].shear_modulus;
-        d.stress_rate = if g > 0.0 {
-            stress::jaumann_stress_rate(&d.velocity_gradient, &s.deviatoric_stress[i], g)
-        } else {
-            Tensor::<D>::zeros()
-        };
     }
 }

@@ -1,13 +1,13 @@
 //! The hoop terms of the axisymmetric (r, z) geometry, added to an owner's
 //! derivatives after the pair sums (the formulation is described in `geometry`).
 
-use crate::physics::{Derivative, Physics, Response, hydro, stress};
+use crate::physics::{Derivative, Physics, Response, hydro};
 use crate::state::ParticleState;
-use crate::tensor::Tensor;
 
-/// Completes owner `i`'s derivatives `d` in (r, z): the hoop force and hoop work,
-/// the density rate with the hoop strain rate v_r/r, and the Jaumann stress rate
-/// with the hoop strain. Every 1/r is taken at r no smaller than `axis_floor`.
+/// Adds the hoop terms of (r, z) to owner `i`'s derivatives `d`: the hoop force and
+/// hoop work, and the density rate with the hoop strain rate v_r/r (the deviatoric
+/// stress package adds the hoop strain to its Jaumann rate). Every 1/r is taken at r
+/// no smaller than `axis_floor`.
 #[inline]
 pub(crate) fn add_hoop_terms<const D: usize>(
     d: &mut Derivative<D>,
@@ -28,17 +28,4 @@ pub(crate) fn add_hoop_terms<const D: usize>(
     // hoop rate is exact for the linear fields near the axis.
     d.density_rate =
         -rho * (d.velocity_gradient.trace() + d.interface_divergence + hoop_strain_rate);
-    if physics.strength {
-        let g = response[i].shear_modulus;
-        d.stress_rate = if g > 0.0 {
-            stress::jaumann_stress_rate_with_hoop(
-                &d.velocity_gradient,
-                &s.deviatoric_stress[i],
-                g,
-                hoop_strain_rate,
-            )
-        } else {
-            Tensor::<D>::zeros()
-        };
-    }
 }

@@ -5,8 +5,9 @@
 
 use super::reductions::PASS_CHUNK;
 use crate::boundary;
+use crate::physics::hydro::DensityUpdate;
 use crate::physics::{Derivative, Physics};
-use crate::scene::{DensityUpdate, Motion};
+use crate::scene::Motion;
 use crate::state::{FREE, ParticleState};
 use rayon::prelude::*;
 
@@ -37,8 +38,8 @@ impl<const D: usize> Integrator<D> {
         dt: f64,
     ) -> &mut ParticleState<D> {
         let half = 0.5 * dt;
-        let continuity = physics.density == DensityUpdate::Continuity;
-        let strength = physics.strength;
+        let continuity = physics.density() == DensityUpdate::Continuity;
+        let strength = physics.strength();
         let pred = &mut self.predicted;
         pred.resize(s.len());
         s.chunks_mut(PASS_CHUNK)
@@ -118,8 +119,8 @@ impl<const D: usize> Integrator<D> {
         dt: f64,
     ) {
         let half = 0.5 * dt;
-        let continuity = physics.density == DensityUpdate::Continuity;
-        let strength = physics.strength;
+        let continuity = physics.density() == DensityUpdate::Continuity;
+        let strength = physics.strength();
         (
             s.velocity.par_chunks_mut(PASS_CHUNK),
             s.density.par_chunks_mut(PASS_CHUNK),

@@ -2,9 +2,9 @@
 //! length from the density, and damage growth, in one pass over the particles that
 //! evaluates the EOS and the strength model once per particle.
 
-use super::damage_growth::{DamageGrowth, NodeLoad};
 use crate::material::{Material, MeltFloor};
-use crate::physics::{Physics, Response, stress};
+use crate::physics::tensile_damage::{DamageGrowth, NodeLoad};
+use crate::physics::{Physics, Response, plasticity};
 use crate::scene::Scene;
 use crate::state::ParticleState;
 use crate::tensor::Tensor;
@@ -43,10 +43,14 @@ impl MaterialUpdate {
         damage_dt: Option<f64>,
     ) {
         let materials = &scene.materials;
-        let plastic = physics.strength && physics.plasticity;
-        let strength = physics.strength;
+        let plastic = physics.strength() && physics.packages.plasticity.is_some();
+        let strength = physics.strength();
         let extent = physics.kernel.extent();
-        let growth = match (damage_dt, physics.damage.as_ref(), scene.flaws.as_ref()) {
+        let growth = match (
+            damage_dt,
+            physics.packages.tensile_damage.as_ref(),
+            scene.flaws.as_ref(),
+        ) {
             (Some(dt), Some(options), Some(flaws)) => Some(DamageGrowth {
                 options,
                 flaws,
@@ -97,7 +101,7 @@ impl MaterialUpdate {
                 (0.0, 0.0, 0.0, 0.0)
             };
             if plastic {
-                *ep += stress::radial_return(sd, y, g);
+                *ep += plasticity::radial_return(sd, y, g);
             }
             // Material with no shear modulus (melted, or a fluid) carries no deviator.
             if strength && !mat.strength.has_shear() {

@@ -3,12 +3,13 @@
 
 use super::error::SolverError;
 use crate::geometry::Geometry;
-use crate::scene::{DensityUpdate, MirrorPlane, Motion, Package, Scene};
+use crate::physics::{Packages, Setting};
+use crate::scene::{MirrorPlane, Motion, Scene};
 use crate::tensor::Vector;
 
 /// Refuses a scene the solver cannot run (a rotation in 1-D, a particle of a
-/// material the scene lacks, damage without flaws for every particle, what the
-/// axisymmetric formulation does not cover) and adds the axis mirror of an
+/// material the scene lacks, what a package refuses, what the axisymmetric
+/// formulation does not cover) and adds the axis mirror of an
 /// axisymmetric scene.
 pub(crate) fn check_scene<const D: usize>(scene: &mut Scene<D>) -> Result<(), SolverError> {
     if D == 1
@@ -29,19 +30,14 @@ pub(crate) fn check_scene<const D: usize>(scene: &mut Scene<D>) -> Result<(), So
             )));
         }
     }
-    if scene
-        .packages
-        .iter()
-        .any(|p| matches!(p, Package::TensileDamage(_)))
-    {
-        match &scene.flaws {
-            Some(f) if f.start.len() == scene.particles.len() + 1 => {}
-            _ => {
-                return Err(SolverError::Scene(
-                    "the tensile_damage package needs flaws for every particle".into(),
-                ));
-            }
-        }
+    let setting = Setting {
+        dimension: D,
+        geometry: scene.geometry,
+        particles: scene.particles.len(),
+        flaws: scene.flaws.as_ref(),
+    };
+    if let Some((_, why)) = Packages::from_list(&scene.packages).refusal(&setting) {
+        return Err(SolverError::Scene(why));
     }
     if scene.geometry == Geometry::Axisymmetric {
         check_axisymmetric_scene(scene)?;
@@ -54,15 +50,6 @@ fn check_axisymmetric_scene<const D: usize>(scene: &mut Scene<D>) -> Result<(), 
     let refuse = |m: &str| Err(SolverError::Scene(format!("axisymmetric geometry: {m}")));
     if D != 2 {
         return refuse("needs two dimensions (x = r, y = z)");
-    }
-    for pkg in &scene.packages {
-        match pkg {
-            Package::Hydro {
-                density: DensityUpdate::Summation,
-            } => return refuse("summed density is not implemented; use the continuity equation"),
-            Package::Xsph { .. } => return refuse("XSPH is not implemented"),
-            _ => {}
-        }
     }
     if let Some(i) = scene.particles.position.iter().position(|x| !(x[0] > 0.0)) {
         return refuse(&format!(

@@ -5,7 +5,9 @@ use super::reductions::PASS_CHUNK;
 use super::*;
 use crate::kernel::Kernel;
 use crate::material::{Eos, Material, Strength};
-use crate::scene::{DensityUpdate, MonitorOptions, Package};
+use crate::physics::Package;
+use crate::physics::hydro::{DensityUpdate, Hydro};
+use crate::scene::MonitorOptions;
 use crate::tensor::Vector;
 
 fn gas(n: usize) -> Scene<1> {
@@ -28,9 +30,9 @@ fn gas(n: usize) -> Scene<1> {
             eos: Eos::IdealGas { gamma: 1.4 },
             strength: Strength::None,
         }],
-        packages: vec![Package::Hydro {
+        packages: vec![Package::Hydro(Hydro {
             density: DensityUpdate::Continuity,
-        }],
+        })],
         kernel: Kernel::CubicSpline,
         h_over_spacing: 1.3,
         cfl: 0.3,
@@ -73,14 +75,14 @@ fn two_blocks(velocity: [f64; 2], sliding: bool, columns: usize, confined: bool)
         },
     };
     let mut packages = vec![
-        Package::Hydro {
+        Package::Hydro(Hydro {
             density: DensityUpdate::Continuity,
-        },
-        Package::DeviatoricStress,
+        }),
+        Package::DeviatoricStress(Default::default()),
         Package::ArtificialViscosity(Default::default()),
     ];
     if sliding {
-        packages.push(Package::SlidingInterfaces);
+        packages.push(Package::SlidingInterfaces(Default::default()));
     }
     let mirrors = if confined {
         vec![
@@ -230,11 +232,11 @@ fn a_failed_node_far_below_its_neighbours_density_keeps_a_positive_density() {
             },
         }],
         packages: vec![
-            Package::Hydro {
+            Package::Hydro(Hydro {
                 density: DensityUpdate::Continuity,
-            },
-            Package::DeviatoricStress,
-            Package::TensileDamage(crate::damage::DamageOptions::default()),
+            }),
+            Package::DeviatoricStress(Default::default()),
+            Package::TensileDamage(Default::default()),
         ],
         kernel: Kernel::CubicSpline,
         h_over_spacing: 1.3,

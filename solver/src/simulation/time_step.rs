@@ -2,7 +2,9 @@
 //! viscous step and the acceleration step, each package's smallest.
 
 use super::reductions::first_smallest_each;
-use crate::physics::{Derivative, Physics, Response, TimeStepVote, hydro, viscosity};
+use crate::physics::{
+    Derivative, Physics, Response, TimeStepVote, artificial_viscosity as viscosity, hydro,
+};
 use crate::state::{FREE, ParticleState};
 
 /// The smallest time step any package asks for at state `s`. Each package's smallest
@@ -16,17 +18,21 @@ pub(crate) fn vote<const D: usize>(
     derivatives: &[Derivative<D>],
 ) -> TimeStepVote {
     let [courant, viscous, acceleration] = first_smallest_each(s.len(), |i| {
-        let viscous = physics.viscosity.as_ref().and_then(|av| {
-            (derivatives[i].max_mu > 0.0).then(|| {
-                viscosity::viscous_dt(
-                    av,
-                    physics.cfl,
-                    s.smoothing_length[i],
-                    response[i].sound_speed,
-                    derivatives[i].max_mu,
-                )
-            })
-        });
+        let viscous = physics
+            .packages
+            .artificial_viscosity
+            .as_ref()
+            .and_then(|av| {
+                (derivatives[i].max_mu > 0.0).then(|| {
+                    viscosity::viscous_dt(
+                        av,
+                        physics.cfl,
+                        s.smoothing_length[i],
+                        response[i].sound_speed,
+                        derivatives[i].max_mu,
+                    )
+                })
+            });
         let acceleration = if s.motion[i] != FREE {
             None
         } else {

@@ -1,17 +1,43 @@
-//! Deviatoric stress: the Jaumann rate and von Mises plasticity by radial return.
+//! The deviatoric stress package: the deviator S of each particle, evolved by the
+//! Jaumann rate with the shear modulus of its material (Libersky & Petschek 1991).
 
-use crate::tensor::{Tensor, determinant, j2};
+use super::{Derivative, Owner, PhysicsPackage};
+use crate::tensor::Tensor;
 
-/// L = L_raw M⁻¹ where M is well conditioned (det(M) above 1 % of its lattice value
-/// of 1 in each direction); elsewhere (free corners, isolated particles) L_raw.
-#[inline]
-pub fn corrected_gradient<const D: usize>(raw: &Tensor<D>, m: &Tensor<D>) -> Tensor<D> {
-    if determinant(m).abs() > 1e-2 {
-        if let Some(inv) = m.try_inverse() {
-            return raw * inv;
-        }
+/// Deviatoric stress with the Jaumann rate; shear modulus from each material.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
+pub struct DeviatoricStress {}
+
+impl PhysicsPackage for DeviatoricStress {
+    const NAME: &'static str = "deviatoric_stress";
+
+    /// The Jaumann stress rate from the summed velocity gradient; in (r, z) with the
+    /// hoop strain rate v_r/r. Material without shear modulus gets no rate.
+    #[inline]
+    fn finish<const D: usize>(&self, d: &mut Derivative<D>, owner: &Owner<'_, D>) {
+        let (s, i) = (owner.state, owner.index);
+        let g = owner.response.shear_modulus;
+        d.stress_rate = if g > 0.0 {
+            if owner.axisymmetric {
+                let r = s.position[i][0].max(owner.axis_floor);
+                jaumann_stress_rate_with_hoop(
+                    &d.velocity_gradient,
+                    &s.deviatoric_stress[i],
+                    g,
+                    s.velocity[i][0] / r,
+                )
+            } else {
+                jaumann_stress_rate(&d.velocity_gradient, &s.deviatoric_stress[i], g)
+            }
+        } else {
+            Tensor::<D>::zeros()
+        };
     }
-    *raw
 }
 
 /// dS/dt = 2G (ε̇ - tr(ε̇)/3 I) + W S - S W with ε̇ = sym(L), W = antisym(L),
@@ -46,27 +72,6 @@ pub fn jaumann_stress_rate_with_hoop<const D: usize>(
     deviatoric_rate * (2.0 * shear_modulus) + spin * s - s * spin
 }
 
-/// Radial return onto the von Mises surface √(3 J2) = Y. Returns the plastic strain
-/// increment (1 - f) √(3 J2)/(3G).
-#[inline]
-pub fn radial_return<const D: usize>(
-    s: &mut Tensor<D>,
-    yield_stress: f64,
-    shear_modulus: f64,
-) -> f64 {
-    let von_mises = (3.0 * j2(s)).sqrt();
-    if von_mises <= yield_stress || von_mises == 0.0 {
-        return 0.0;
-    }
-    let f = yield_stress / von_mises;
-    *s *= f;
-    if shear_modulus > 0.0 {
-        (1.0 - f) * von_mises / (3.0 * shear_modulus)
-    } else {
-        0.0
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -95,18 +100,5 @@ mod tests {
         assert!((rate[(1, 1)] + 4.0 * g * a / 3.0).abs() < 1e-12);
         let hoop = crate::tensor::out_of_plane_deviator(&rate).0;
         assert!((hoop - 2.0 * g * a / 3.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn radial_return_lands_on_the_yield_surface() {
-        let mut s = Tensor::<2>::new(3.0e8, 1.0e8, 1.0e8, -1.0e8);
-        let g = 45e9;
-        let dep = radial_return(&mut s, 9.0e7, g);
-        assert!(((3.0 * j2(&s)).sqrt() - 9.0e7).abs() < 1e-3);
-        assert!(dep > 0.0);
-        // Inside the surface nothing changes.
-        let before = s;
-        assert_eq!(radial_return(&mut s, 1e9, g), 0.0);
-        assert_eq!(s, before);
     }
 }

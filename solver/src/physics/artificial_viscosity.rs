@@ -1,7 +1,36 @@
-//! Monaghan-Gingold artificial viscosity (Monaghan & Gingold 1983; Monaghan 1992).
+//! The artificial viscosity package: Monaghan-Gingold viscosity (Monaghan & Gingold
+//! 1983; Monaghan 1992) and the time step it allows.
 
-use crate::scene::ArtificialViscosity;
+use super::PhysicsPackage;
 use crate::tensor::Vector;
+
+/// Monaghan-Gingold (1983) artificial viscosity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
+pub struct ArtificialViscosity {
+    pub alpha: f64,
+    pub beta: f64,
+    /// η² in μ_ij = h v·r/(r² + η² h²): keeps μ finite for close pairs.
+    pub eta2: f64,
+}
+
+impl Default for ArtificialViscosity {
+    fn default() -> Self {
+        ArtificialViscosity {
+            alpha: 1.0,
+            beta: 2.0,
+            eta2: 0.01,
+        }
+    }
+}
+
+impl PhysicsPackage for ArtificialViscosity {
+    const NAME: &'static str = "artificial_viscosity";
+}
 
 /// Π_ij = (-α c̄ μ + β μ²)/ρ̄ for approaching pairs, μ = h v_ij·r_ij/(r² + η²h²).
 /// Returns (Π_ij, |μ_ij|).

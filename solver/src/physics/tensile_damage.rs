@@ -1,0 +1,279 @@
+//! The tensile damage package: Benz-Asphaug / Grady-Kipp damage growth on the scene's
+//! Weibull flaws (Benz & Asphaug 1994, Icarus 107:98; Grady & Kipp 1980), after each
+//! kick, from the local strain of the undamaged stress; the coupling of two nodes'
+//! damage in the pair loop; and the density rate of a failed node. The damage laws
+//! themselves are in `crate::damage`.
+
+use super::{Derivative, Owner, Packages, PhysicsPackage, Setting};
+use crate::damage;
+use crate::flaws::Flaws;
+use crate::tensor::{self, Tensor};
+
+/// Radius R_s over which a crack grows to damage a node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum GrowthRadius {
+    /// The kernel's support radius, extent·h (2h for the cubic spline): Spheral's choice.
+    KernelExtent,
+    /// h itself: miluphcuda's choice (growth twice as fast with the cubic spline), and
+    /// shatter's default: of the two, the tensile rod's fragment count changes less
+    /// between its 100x25 and 200x50 rungs with it (docs/fragmentation-study.md).
+    SmoothingLength,
+    /// The half-spacing of the material's active flaws, R_s = (3 / (4π k ε^m))^(1/3),
+    /// with ε the node's local strain and k, m the material's Weibull law per unit
+    /// volume ([`TensileDamage::weibull`]): the radius of the sphere that each flaw
+    /// active at ε owns. It does not depend on the node size, so the time a crack
+    /// takes to cross it, R_s/c_g, is a property of the material and the strain, as
+    /// in Grady & Kipp's continuum (1980), not of the lattice. The rate is
+    /// d(D^(1/3))/dt = c_g/R_s = c_g (4π k ε^m / 3)^(1/3) once the node's own weakest
+    /// flaw has activated (nucleation stays node-local and random), capped as the
+    /// other radii by (n_act/n_tot)^(1/3).
+    ActiveFlawSpacing,
+}
+
+/// The local strain compared with the flaw thresholds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum FailureStrain {
+    /// ε = σ_t/E, the largest principal tensile stress over Young's modulus (Benz &
+    /// Asphaug 1994): a ductile metal at yield never strains past Y/E this way.
+    Stress,
+    /// ε = σ_t/E + ε_p while σ_t > 0: the elastic strain plus the plastic strain, so a
+    /// yielding metal keeps straining towards its flaws (Spheral's pseudo-plastic strain).
+    PseudoPlastic,
+}
+
+/// How the damage of two nodes couples them in the pair loop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum DamageCoupling {
+    /// Each node's stress carries its own damage only: an intact node's stress acts in
+    /// full on a failed neighbour, so a piece separates only once the failed band is
+    /// wider than the kernel support.
+    None,
+    /// Spheral's pair-max coupling (PairMaxDamageNodeCoupling): the damage-reduced
+    /// part of both nodes' stress, and the pair's share of the velocity gradient, are
+    /// scaled by [`pair_max_factor`] of the two nodes' damage, so no stress crosses a
+    /// pair with a failed end.
+    PairMax,
+}
+
+/// Benz-Asphaug / Grady-Kipp tensile damage on the scene's Weibull flaws: the
+/// options of its growth and coupling.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
+pub struct TensileDamage {
+    pub failure_strain: FailureStrain,
+    pub growth_radius: GrowthRadius,
+    /// c_g / c_l (0.4: Grady & Kipp).
+    pub crack_speed_fraction: f64,
+    pub coupling: DamageCoupling,
+    /// The material's Weibull law (k per m³, m), needed by
+    /// [`GrowthRadius::ActiveFlawSpacing`].
+    pub weibull: Option<crate::flaws::Weibull>,
+}
+
+impl Default for TensileDamage {
+    fn default() -> Self {
+        TensileDamage {
+            failure_strain: FailureStrain::Stress,
+            growth_radius: GrowthRadius::SmoothingLength,
+            crack_speed_fraction: 0.4,
+            coupling: DamageCoupling::None,
+            weibull: None,
+        }
+    }
+}
+
+impl TensileDamage {
+    /// Whether the pair loop couples the damage of the two nodes (pair-max).
+    #[inline]
+    pub fn pair_max(&self) -> bool {
+        self.coupling == DamageCoupling::PairMax
+    }
+}
+
+impl PhysicsPackage for TensileDamage {
+    const NAME: &'static str = "tensile_damage";
+
+    fn refusal(&self, setting: &Setting<'_>, _: &Packages) -> Option<String> {
+        match setting.flaws {
+            Some(f) if f.start.len() == setting.particles + 1 => None,
+            _ => Some("the tensile_damage package needs flaws for every particle".into()),
+        }
+    }
+
+    /// A failed node (D = 1) is crack material, bonded to nothing: as at a material
+    /// interface, it keeps its own density scale, ρ_i ∇·v (Spheral's form, that of
+    /// the (r, z) hoop terms, which already have it), rather than
+    /// Σ_j m_j v_ij·∇W_ij, which is set by the neighbours' densities and, once the
+    /// failed node's density is far below theirs, takes more than its density in one
+    /// step (a failed grip node among separating failed neighbours fell to a negative
+    /// density, docs/fragmentation-study.md). ρ_i ∇·v only scales the density, so it
+    /// never crosses zero while |∇·v| dt / 2 < 1, which the Courant step keeps. Partly
+    /// damaged nodes still carry (1 - D) of their bonds and keep the continuum form
+    /// (switching them too broke the flyer strip's energy budget; measured in
+    /// docs/fragmentation-study.md).
+    #[inline]
+    fn finish<const D: usize>(&self, d: &mut Derivative<D>, owner: &Owner<'_, D>) {
+        let (s, i) = (owner.state, owner.index);
+        if !owner.axisymmetric && s.damage[i] >= 1.0 {
+            let rho = s.density[i];
+            d.density_rate = -rho * (d.velocity_gradient.trace() + d.interface_divergence);
+        }
+    }
+}
+
+/// What damage grows by over one step: the scene's damage law and flaws, the kernel
+/// extent (for a growth radius of `extent · h`) and the step.
+pub(crate) struct DamageGrowth<'a> {
+    pub options: &'a TensileDamage,
+    pub flaws: &'a Flaws,
+    pub extent: f64,
+    pub dt: f64,
+}
+
+/// A node's state that its damage grows from: density, EOS pressure and squared
+/// sound speed, shear modulus, the (undamaged) deviator, plastic strain, smoothing
+/// length, and its id (which names its flaws).
+pub(crate) struct NodeLoad<'a, const D: usize> {
+    pub density: f64,
+    pub pressure: f64,
+    pub sound_speed2: f64,
+    pub shear_modulus: f64,
+    pub deviator: &'a Tensor<D>,
+    pub plastic_strain: f64,
+    pub smoothing_length: f64,
+    pub id: u32,
+}
+
+impl DamageGrowth<'_> {
+    /// The node's damage `d` after the step.
+    #[inline]
+    pub(crate) fn grown<const D: usize>(&self, d: f64, node: &NodeLoad<'_, D>) -> f64 {
+        let DamageGrowth {
+            options,
+            flaws,
+            extent,
+            dt,
+        } = *self;
+        let NodeLoad {
+            density: rho,
+            pressure: p,
+            sound_speed2: c2,
+            shear_modulus: g,
+            deviator: sdev,
+            plastic_strain: plastic,
+            smoothing_length: h,
+            id,
+        } = *node;
+        let bulk = rho * c2;
+        let young = damage::young_modulus(bulk, g);
+        if young <= 0.0 {
+            return d;
+        }
+        // Undamaged stress: the state keeps S and the EOS pressure unreduced.
+        let sigma = sdev - Tensor::<D>::identity() * p;
+        let (szz, mult) = tensor::out_of_plane_deviator(sdev);
+        let out_of_plane = if mult > 0.0 {
+            szz - p
+        } else {
+            f64::NEG_INFINITY
+        };
+        let tension = damage::max_principal_stress(&sigma, out_of_plane);
+        let strain = match options.failure_strain {
+            FailureStrain::Stress => tension / young,
+            FailureStrain::PseudoPlastic if tension > 0.0 => tension / young + plastic,
+            FailureStrain::PseudoPlastic => tension / young,
+        };
+        let thresholds = flaws.of(id as usize);
+        let n_active = damage::active_flaws(thresholds, strain);
+        let c_l = ((bulk + 4.0 / 3.0 * g) / rho).sqrt();
+        let crack_speed = options.crack_speed_fraction * c_l;
+        let radius = match options.growth_radius {
+            GrowthRadius::KernelExtent => extent * h,
+            GrowthRadius::SmoothingLength => h,
+            GrowthRadius::ActiveFlawSpacing => {
+                let w = options
+                    .weibull
+                    .as_ref()
+                    .expect("the scene builder gives the Weibull law with active_flaw_spacing");
+                // The density k ε^m counts every active flaw: the rate is c_g/R_s, not
+                // n_act c_g/R_s.
+                let rate = crack_speed / damage::active_flaw_radius(w, strain);
+                return damage::grow_at_rate(d, n_active, thresholds.len(), rate, dt);
+            }
+        };
+        damage::grow(d, n_active, thresholds.len(), crack_speed, radius, dt)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A node starts to damage exactly when its local strain σ_t/E passes its weakest
+    /// flaw, and then at d(D^(1/3))/dt = c_g/h (hydrostatic tension σ: σ_t = σ in and
+    /// out of the plane).
+    #[test]
+    fn damage_starts_when_the_strain_passes_the_weakest_flaw() {
+        let options = TensileDamage::default();
+        let threshold = 2e-3;
+        let flaws = crate::flaws::Flaws {
+            start: vec![0, 2],
+            thresholds: vec![threshold, 5e-3],
+        };
+        let (rho, c2, g, h, dt) = (7900.0, 4570.0f64.powi(2), 77e9, 2e-3, 1e-8);
+        let bulk = rho * c2;
+        let young = damage::young_modulus(bulk, g);
+        let sdev = Tensor::<2>::zeros();
+        let growth = DamageGrowth {
+            options: &options,
+            flaws: &flaws,
+            extent: 2.0,
+            dt,
+        };
+        let node = |p: f64| NodeLoad {
+            density: rho,
+            pressure: p,
+            sound_speed2: c2,
+            shear_modulus: g,
+            deviator: &sdev,
+            plastic_strain: 0.0,
+            smoothing_length: h,
+            id: 0,
+        };
+        let at = |strain: f64| {
+            let p = -strain * young;
+            growth.grown(0.0, &node(p))
+        };
+        assert_eq!(at(threshold * (1.0 - 1e-9)), 0.0, "below its weakest flaw");
+        let d = at(threshold * (1.0 + 1e-9));
+        let c_l = ((bulk + 4.0 / 3.0 * g) / rho).sqrt();
+        let expected = (dt * 0.4 * c_l / h).powi(3);
+        assert!((d / expected - 1.0).abs() < 1e-12, "{d} against {expected}");
+        // Capped at one active flaw of two: D ≤ ½.
+        let mut d = 0.0;
+        for _ in 0..10_000 {
+            let p = -3e-3 * young;
+            d = growth.grown(d, &node(p));
+        }
+        assert!((d - 0.5).abs() < 1e-12, "{d}");
+    }
+}
