@@ -46,6 +46,7 @@ packages! {
     velocity_gradient_correction::VelocityGradientCorrection,
     tensile_damage::TensileDamage,
     sliding_interfaces::SlidingInterfaces,
+    body_force::BodyForce,
 }
 
 pub use owners::{fill_owner_view, material_response, material_response_into, par_copy};
