@@ -15,6 +15,7 @@ mod hard_cases;
 mod ladder;
 mod nightly;
 mod output_formats;
+mod packages;
 mod records;
 mod report;
 mod repository;
