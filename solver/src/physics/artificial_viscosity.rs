@@ -1,7 +1,7 @@
 //! The artificial viscosity package: Monaghan-Gingold viscosity (Monaghan & Gingold
 //! 1983; Monaghan 1992) and the time step it allows.
 
-use super::PhysicsPackage;
+use super::{Evaluated, PhysicsPackage};
 use crate::tensor::Vector;
 
 /// Monaghan-Gingold (1983) artificial viscosity.
@@ -30,6 +30,21 @@ impl Default for ArtificialViscosity {
 
 impl PhysicsPackage for ArtificialViscosity {
     const NAME: &'static str = "artificial_viscosity";
+
+    /// The viscous step of a particle with approaching neighbours.
+    #[inline]
+    fn time_step<const D: usize>(&self, at: &Evaluated<'_, D>, i: usize) -> Option<f64> {
+        let max_mu = at.derivatives[i].max_mu;
+        (max_mu > 0.0).then(|| {
+            viscous_dt(
+                self,
+                at.cfl,
+                at.state.smoothing_length[i],
+                at.response[i].sound_speed,
+                max_mu,
+            )
+        })
+    }
 }
 
 /// Π_ij = (-α c̄ μ + β μ²)/ρ̄ for approaching pairs, μ = h v_ij·r_ij/(r² + η²h²).

@@ -2,7 +2,7 @@
 //! EOS pressure; the total stress that the momentum and energy equations use, and the
 //! Courant time step on the longitudinal sound speed.
 
-use super::{Packages, Physics, PhysicsPackage, Response, Setting};
+use super::{Evaluated, Packages, Physics, PhysicsPackage, Response, Setting};
 use crate::geometry::Geometry;
 use crate::state::ParticleState;
 use crate::tensor::Tensor;
@@ -35,6 +35,12 @@ pub struct Hydro {
 
 impl PhysicsPackage for Hydro {
     const NAME: &'static str = "hydro";
+
+    /// The Courant step on the longitudinal sound speed.
+    #[inline]
+    fn time_step<const D: usize>(&self, at: &Evaluated<'_, D>, i: usize) -> Option<f64> {
+        Some(courant_dt(at.cfl, at.state, at.response, i))
+    }
 
     fn refusal(&self, setting: &Setting<'_>, _: &Packages) -> Option<String> {
         (setting.geometry == Geometry::Axisymmetric && self.density == DensityUpdate::Summation)
@@ -118,11 +124,11 @@ pub fn longitudinal_sound_speed(response: &Response, density: f64) -> f64 {
 /// Courant time step dt = C h / (c_l + |v|) of particle `i`.
 #[inline]
 pub fn courant_dt<const D: usize>(
-    physics: &Physics,
+    cfl: f64,
     state: &ParticleState<D>,
     response: &[Response],
     i: usize,
 ) -> f64 {
     let c = longitudinal_sound_speed(&response[i], state.density[i]) + state.velocity[i].norm();
-    physics.cfl * state.smoothing_length[i] / c
+    cfl * state.smoothing_length[i] / c
 }

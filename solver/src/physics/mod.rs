@@ -2,7 +2,7 @@
 //!
 //! Each package is one file: its parameters (a type implementing [`PhysicsPackage`]),
 //! the scenes it refuses, its per-pair terms, its per-particle finish, its time-step
-//! vote and its work after a kick. The registry below lists them, one line each,
+//! vote, its external work and its work after a kick. The registry below lists them, one line each,
 //! and makes the [`Package`] enum a scene lists, the [`PackageName`] case files
 //! write and the [`Packages`] slots the solver reads (the macro is in `registry`).
 //!
@@ -14,18 +14,6 @@
 //! reads each one's slot, so a package that is off costs a branch per pair at most.
 //! Sums run over each particle's sorted neighbour list, so results are identical at
 //! any thread count.
-//!
-//! | package | file |
-//! |---|---|
-//! | `hydro` | continuity or summed density, momentum, energy; the Courant step |
-//! | `deviatoric_stress` | the Jaumann rate of the deviator |
-//! | `plasticity` | von Mises radial return |
-//! | `artificial_viscosity` | Monaghan-Gingold viscosity and its time step |
-//! | `artificial_stress` | the tensile-instability repulsion |
-//! | `xsph` | XSPH advection velocity |
-//! | `velocity_gradient_correction` | the renormalised velocity gradient |
-//! | `tensile_damage` | Benz-Asphaug / Grady-Kipp damage growth and its coupling |
-//! | `sliding_interfaces` | frictionless contact between materials |
 
 #[macro_use]
 mod registry;
@@ -71,6 +59,13 @@ pub trait PhysicsPackage: Clone + std::fmt::Debug + PartialEq + Default + Send +
         None
     }
 
+    /// The largest time step the package allows particle `i` after an evaluation,
+    /// `None` when it sets no limit there.
+    #[inline]
+    fn time_step<const D: usize>(&self, _at: &Evaluated<'_, D>, _i: usize) -> Option<f64> {
+        None
+    }
+
     /// Adds the package's per-particle terms to an owner's derivatives `d`, after the
     /// pair sums and the geometry's own terms.
     #[inline]
@@ -90,6 +85,15 @@ pub struct Setting<'a> {
     pub geometry: Geometry,
     pub particles: usize,
     pub flaws: Option<&'a Flaws>,
+}
+
+/// An evaluated state as a package's time-step vote sees it.
+pub struct Evaluated<'a, const D: usize> {
+    /// The Courant factor.
+    pub cfl: f64,
+    pub state: &'a ParticleState<D>,
+    pub response: &'a [Response],
+    pub derivatives: &'a [Derivative<D>],
 }
 
 /// One owner particle as a package's `finish` sees it.

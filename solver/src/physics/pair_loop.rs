@@ -169,9 +169,6 @@ impl<const D: usize> PairSums<'_, D> {
             pair_max,
         } = *self;
         let kernel = physics.kernel;
-        let sliding = physics.packages.sliding_interfaces.is_some();
-        let correct_gradient = physics.packages.velocity_gradient_correction.is_some();
-        let xsph = physics.packages.xsph;
         let mut d = Derivative::<D>::default();
         let (xi, vi, hi, rhoi) = (
             view.position[i],
@@ -207,7 +204,8 @@ impl<const D: usize> PairSums<'_, D> {
             let vij: Vector<D> = vi - view.velocity[j];
             let mj = view.mass[j];
             let rhoj = view.density[j];
-            let interface = sliding && view.material[i] != view.material[j];
+            let interface = physics.packages.sliding_interfaces.is_some()
+                && view.material[i] != view.material[j];
             // Pair-max coupling: the pair keeps the fraction f of both nodes' damaged
             // stress and of its share of the velocity gradient; 1 - f of the damaged
             // stress is taken off below.
@@ -335,18 +333,18 @@ impl<const D: usize> PairSums<'_, D> {
                 d.density_rate += mj * vij.dot(&grad);
                 raw_gradient -= vij * grad.transpose() * vj;
             }
-            if correct_gradient {
+            if physics.packages.velocity_gradient_correction.is_some() {
                 renormalisation -= rij * grad.transpose() * vj;
             }
-            if xsph.is_some() {
+            if physics.packages.xsph.is_some() {
                 d.xsph -= vij * (mj * w / (0.5 * (rhoi + rhoj)));
             }
         }
         d.neighbours = count;
-        if let Some(x) = xsph {
+        if let Some(x) = physics.packages.xsph {
             d.xsph *= x.epsilon;
         }
-        d.velocity_gradient = if correct_gradient {
+        d.velocity_gradient = if physics.packages.velocity_gradient_correction.is_some() {
             velocity_gradient_correction::corrected_gradient(&raw_gradient, &renormalisation)
         } else {
             raw_gradient

@@ -106,6 +106,17 @@ macro_rules! packages {
                 None
             }
 
+            /// Every package's time-step vote for particle `i`, in registry order
+            /// (`None` for a package that is off or sets no limit).
+            #[inline]
+            pub fn time_steps<const D: usize>(
+                &self,
+                at: &Evaluated<'_, D>,
+                i: usize,
+            ) -> [Option<f64>; PackageName::ALL.len()] {
+                [$(self.$slot.as_ref().and_then(|p| p.time_step(at, i)),)*]
+            }
+
             /// Every active package's per-particle terms, in registry order.
             #[inline]
             pub fn finish<const D: usize>(&self, d: &mut Derivative<D>, owner: &Owner<'_, D>) {

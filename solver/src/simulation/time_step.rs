@@ -1,61 +1,48 @@
-//! The time-step votes of the packages after an evaluation: the Courant step, the
-//! viscous step and the acceleration step, each package's smallest.
+//! The time-step vote after an evaluation: each package's smallest step (the Courant
+//! step of hydro, the viscous step, ...) and the acceleration step.
 
 use super::reductions::first_smallest_each;
-use crate::physics::{
-    Derivative, Physics, Response, TimeStepVote, artificial_viscosity as viscosity, hydro,
-};
+use crate::physics::{Derivative, Evaluated, PackageName, Physics, Response, TimeStepVote};
 use crate::state::{FREE, ParticleState};
 
-/// The smallest time step any package asks for at state `s`. Each package's smallest
-/// dt (first particle among equals) replaces the vote if strictly smaller: what
-/// one-particle-at-a-time loops would choose. The three packages are scanned in one
-/// pass.
+/// The votes: one per package, in registry order, then the acceleration step.
+const VOTES: usize = PackageName::ALL.len() + 1;
+
+/// The smallest time step any package asks for at state `s`. Each vote's smallest
+/// dt (first particle among equals) replaces the vote if strictly smaller, in
+/// registry order and the acceleration step last: what one-particle-at-a-time loops
+/// would choose. Every vote is scanned in one pass.
 pub(crate) fn vote<const D: usize>(
     physics: &Physics,
     s: &ParticleState<D>,
     response: &[Response],
     derivatives: &[Derivative<D>],
 ) -> TimeStepVote {
-    let [courant, viscous, acceleration] = first_smallest_each(s.len(), |i| {
-        let viscous = physics
-            .packages
-            .artificial_viscosity
-            .as_ref()
-            .and_then(|av| {
-                (derivatives[i].max_mu > 0.0).then(|| {
-                    viscosity::viscous_dt(
-                        av,
-                        physics.cfl,
-                        s.smoothing_length[i],
-                        response[i].sound_speed,
-                        derivatives[i].max_mu,
-                    )
-                })
-            });
-        let acceleration = if s.motion[i] != FREE {
+    let at = Evaluated {
+        cfl: physics.cfl,
+        state: s,
+        response,
+        derivatives,
+    };
+    let best = first_smallest_each::<VOTES>(s.len(), |i| {
+        let mut votes = [None; VOTES];
+        votes[..VOTES - 1].copy_from_slice(&physics.packages.time_steps(&at, i));
+        votes[VOTES - 1] = if s.motion[i] != FREE {
             None
         } else {
             let a = derivatives[i].acceleration.norm();
             // Monaghan (1992): dt ≤ 0.25 √(h/|a|).
             (a > 0.0).then(|| 0.25 * (s.smoothing_length[i] / a).sqrt())
         };
-        [
-            Some(hydro::courant_dt(physics, s, response, i)),
-            viscous,
-            acceleration,
-        ]
+        votes
     });
-    let (dt, particle) = courant.unwrap_or((f64::INFINITY, 0));
     let mut vote = TimeStepVote {
-        dt,
-        package: "hydro",
-        particle,
+        dt: f64::INFINITY,
+        package: PackageName::Hydro.as_str(),
+        particle: 0,
     };
-    for (best, package) in [
-        (viscous, "artificial_viscosity"),
-        (acceleration, "acceleration"),
-    ] {
+    let names = PackageName::ALL.iter().map(|n| n.as_str());
+    for (best, package) in best.into_iter().zip(names.chain(["acceleration"])) {
         if let Some((dt, particle)) = best.filter(|&(dt, _)| dt < vote.dt) {
             vote = TimeStepVote {
                 dt,
