@@ -3,7 +3,7 @@
 
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
-use crate::record::read_csv_snapshot;
+use crate::record::{history, read_csv_snapshot, snapshot};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -84,8 +84,8 @@ pub fn clumping_analysis(run_dir: &Path) -> Result<Clumping, AcceptanceError> {
 fn clumping_stats(rec: &Record) -> Result<Clumping, AcceptanceError> {
     let spacing = rec.spacing();
     let h = rec.history()?;
-    let t = rec.column(&h, "time")?;
-    let d = rec.column(&h, "min_pair_distance")?;
+    let t = rec.column(&h, history::TIME)?;
+    let d = rec.column(&h, history::MIN_PAIR_DISTANCE)?;
     let (mut min_over_time, mut time_of_min) = (f64::INFINITY, f64::NAN);
     for (&ti, &di) in t.iter().zip(d) {
         // A NaN distance is the worst case, not one to skip.
@@ -98,9 +98,9 @@ fn clumping_stats(rec: &Record) -> Result<Clumping, AcceptanceError> {
         }
     }
     let (_, snap) = rec.snapshot(0)?;
-    let x = rec.column(&snap, "x")?;
+    let x = rec.column(&snap, snapshot::X)?;
     let zeros = vec![0.0; x.len()];
-    let y = snap.column("y").unwrap_or(&zeros);
+    let y = snap.column(snapshot::Y).unwrap_or(&zeros);
     let nn = nearest_neighbour_distances(x, y, 2.0 * spacing);
     let mut counts = vec![0usize; HISTOGRAM_BINS];
     for &r in &nn {

@@ -3,7 +3,7 @@
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
 use crate::metrics::period_from_all_crossings;
-use crate::record::read_csv_snapshot;
+use crate::record::{history, read_csv_snapshot, snapshot};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -29,7 +29,7 @@ fn period_tolerance() -> f64 {
 impl Verification for Params {
     fn checks(&self, rec: &Record) -> Result<Vec<Check>, AcceptanceError> {
         let (period, reference) = period_pair(rec, self)?;
-        let [min_r] = rec.minima_over_snapshots(["x"])?;
+        let [min_r] = rec.minima_over_snapshots([snapshot::X])?;
         Ok(vec![
             Check::within_relative("cylinder.period", period, reference, self.period_tolerance)
             .with_note("surface radial-velocity period (s) against the root of x J0 = (1-2ν)/(1-ν) J1")
@@ -59,7 +59,7 @@ fn period_pair(rec: &Record, params: &Params) -> Result<(f64, f64), AcceptanceEr
         .ok_or_else(|| rec.missing("material/strength/shear_modulus"))?;
     let reference = crate::cylinder::breathing_mode_period(bulk, shear, rho, params.radius);
     let h = rec.history()?;
-    let t = rec.column(&h, "time")?;
+    let t = rec.column(&h, history::TIME)?;
     let vr = rec.column(&h, &format!("{}_vx", params.probe))?;
     let period = period_from_all_crossings(t, vr).unwrap_or(f64::NAN);
     Ok((period, reference))

@@ -4,7 +4,7 @@
 use super::robustness::clamped_fraction_check;
 use super::{AcceptanceError, Record, ReferenceFile, Verification};
 use crate::check::Check;
-use crate::record::{SnapshotReader, read_csv_snapshot};
+use crate::record::{SnapshotReader, fragments, read_csv_snapshot, snapshot};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -157,7 +157,7 @@ fn tube_stats(rec: &Record, params: &Params) -> Result<TubeAnalysis, AcceptanceE
         }
     }
     let fragment_masses = match rec.fragments() {
-        Ok(table) => rec.column(&table, "mass")?.to_vec(),
+        Ok(table) => rec.column(&table, fragments::MASS)?.to_vec(),
         Err(_) => Vec::new(),
     };
     let reference_fragment_masses = match &params.fragment_masses {
@@ -168,9 +168,9 @@ fn tube_stats(rec: &Record, params: &Params) -> Result<TubeAnalysis, AcceptanceE
     let spacing = rec.spacing();
     let (_, snap) = rec.snapshot(0)?;
     let (x, y, material) = (
-        rec.column(&snap, "x")?,
-        rec.column(&snap, "y")?,
-        rec.column(&snap, "material")?,
+        rec.column(&snap, snapshot::X)?,
+        rec.column(&snap, snapshot::Y)?,
+        rec.column(&snap, snapshot::MATERIAL)?,
     );
     let mut closest = f64::INFINITY;
     for i in 0..x.len() {

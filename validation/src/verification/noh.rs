@@ -2,7 +2,7 @@
 
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
-use crate::record::read_csv_snapshot;
+use crate::record::{read_csv_snapshot, snapshot};
 use serde::Deserialize;
 use shatter_cases::spec::LoadingSpec;
 use std::path::Path;
@@ -86,10 +86,10 @@ fn noh_stats(rec: &Record, params: &Params) -> Result<NohAnalysis, AcceptanceErr
     };
     let spacing = rec.spacing();
     let (t, snap) = rec.snapshot(0)?;
-    let x = rec.column(&snap, "x")?;
+    let x = rec.column(&snap, snapshot::X)?;
     let zeros = vec![0.0; x.len()];
-    let y = snap.column("y").unwrap_or(&zeros);
-    let rho = rec.column(&snap, "rho")?;
+    let y = snap.column(snapshot::Y).unwrap_or(&zeros);
+    let rho = rec.column(&snap, snapshot::DENSITY)?;
     let width = params.bin_width.unwrap_or(0.5 * spacing);
     let profile = crate::noh::radial_profile(x, y, rho, width);
     let rs = problem.shock_radius(t);

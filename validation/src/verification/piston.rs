@@ -4,7 +4,7 @@ use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
 use crate::metrics::front_position;
 use crate::piston::PistonProblem;
-use crate::record::read_csv_snapshot;
+use crate::record::{read_csv_snapshot, snapshot};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -43,8 +43,8 @@ impl Verification for Params {
             .solve()
             .map_err(|e| rec.missing(format!("a Rankine-Hugoniot solution: {e:?}")))?;
         let (t, snap) = rec.snapshot(0)?;
-        let x = rec.column(&snap, "x")?;
-        let v = rec.column(&snap, "vx")?;
+        let x = rec.column(&snap, snapshot::X)?;
+        let v = rec.column(&snap, snapshot::VX)?;
         let (precursor_ref, plastic_ref) = solution.front_positions(t);
         let u1 = solution.precursor_velocity;
         let u2 = problem.piston_velocity;

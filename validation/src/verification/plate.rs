@@ -5,7 +5,7 @@ use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
 use crate::metrics::period_from_all_crossings;
 use crate::plate::plate_period;
-use crate::record::read_csv_snapshot;
+use crate::record::{history, read_csv_snapshot};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -34,7 +34,7 @@ impl Verification for Params {
         let h = rec.history()?;
         let spacing = rec.spacing();
         let min_pair = rec
-            .column(&h, "min_pair_distance")?
+            .column(&h, history::MIN_PAIR_DISTANCE)?
             .iter()
             .cloned()
             .fold(f64::INFINITY, f64::min);
@@ -73,7 +73,7 @@ fn period_pair(rec: &Record, params: &Params) -> Result<(f64, f64), AcceptanceEr
     let poisson = (3.0 * k - 2.0 * g) / (2.0 * (3.0 * k + g));
     let reference = plate_period(young, params.thickness, rho, poisson, params.length);
     let h = rec.history()?;
-    let t = rec.column(&h, "time")?;
+    let t = rec.column(&h, history::TIME)?;
     let vy = rec.column(&h, "tip_vy")?;
     let period = period_from_all_crossings(t, vy).unwrap_or(f64::NAN);
     Ok((period, reference))

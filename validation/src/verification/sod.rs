@@ -3,7 +3,7 @@
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
 use crate::metrics::l1_error;
-use crate::record::read_csv_snapshot;
+use crate::record::{read_csv_snapshot, snapshot};
 use crate::riemann::{GasState, sample};
 use serde::Deserialize;
 use std::path::Path;
@@ -72,8 +72,8 @@ fn l1_density_error(rec: &Record, params: &Params) -> Result<f64, AcceptanceErro
     let x0 = params.diaphragm;
     let window = (params.window[0], params.window[1]);
     let (t, snap) = rec.snapshot(0)?;
-    let x = rec.column(&snap, "x")?;
-    let rho = rec.column(&snap, "rho")?;
+    let x = rec.column(&snap, snapshot::X)?;
+    let rho = rec.column(&snap, snapshot::DENSITY)?;
     l1_error(
         x,
         rho,

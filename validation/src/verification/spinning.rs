@@ -3,7 +3,7 @@
 
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
-use crate::record::Snapshot;
+use crate::record::{Snapshot, snapshot};
 use serde::Deserialize;
 
 /// The `[validation]` keys of `kind = "spinning"`.
@@ -29,9 +29,9 @@ impl Verification for Params {
         let (mut worst_norm, mut worst_axis) = (0.0f64, 0.0f64);
         let cols = |s: &Snapshot| -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), AcceptanceError> {
             Ok((
-                rec.column(s, "sxx")?.to_vec(),
-                rec.column(s, "syy")?.to_vec(),
-                rec.column(s, "sxy")?.to_vec(),
+                rec.column(s, snapshot::SXX)?.to_vec(),
+                rec.column(s, snapshot::SYY)?.to_vec(),
+                rec.column(s, snapshot::SXY)?.to_vec(),
             ))
         };
         let (a_xx, a_yy, a_xy) = cols(&start)?;

@@ -3,7 +3,7 @@
 
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
-use crate::record::read_csv_snapshot;
+use crate::record::{history, read_csv_snapshot, snapshot};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -65,13 +65,13 @@ fn taylor_stats(rec: &Record, params: &Params) -> Result<TaylorResult, Acceptanc
     let spacing = rec.spacing();
     let (_, snap) = rec.snapshot(0)?;
     let (length, face) = crate::taylor::rod_shape(
-        rec.column(&snap, "x")?,
-        rec.column(&snap, "y")?,
+        rec.column(&snap, snapshot::X)?,
+        rec.column(&snap, snapshot::Y)?,
         wall,
         spacing,
     );
     let h = rec.history()?;
-    let kinetic = rec.column(&h, "kinetic")?;
+    let kinetic = rec.column(&h, history::KINETIC)?;
     let residual = match (kinetic.first(), kinetic.last()) {
         (Some(&k0), Some(&k1)) if k0 > 0.0 => k1 / k0,
         _ => f64::NAN,
@@ -91,7 +91,7 @@ impl Verification for Params {
         let wall = self.wall;
         let at_rest = self.rest_kinetic_fraction;
         // No node through the wall or across the axis, in any snapshot.
-        let [min_r, min_z] = rec.minima_over_snapshots(["x", "y"])?;
+        let [min_r, min_z] = rec.minima_over_snapshots([snapshot::X, snapshot::Y])?;
         let mut checks = vec![
             Check::at_most(
                 "taylor.residual_kinetic_fraction",

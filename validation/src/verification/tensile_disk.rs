@@ -4,7 +4,7 @@
 
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
-use crate::record::{Snapshot, SnapshotReader, read_csv_snapshot};
+use crate::record::{Snapshot, SnapshotReader, fragments, read_csv_snapshot, snapshot};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -68,8 +68,11 @@ pub fn disk_fragments_with(
 
 fn disk_stats(rec: &Record, params: &Params) -> Result<DiskFragments, AcceptanceError> {
     let table = rec.fragments()?;
-    let masses = rec.column(&table, "mass")?.to_vec();
-    let (fx, fy) = (rec.column(&table, "x")?, rec.column(&table, "y")?);
+    let masses = rec.column(&table, fragments::MASS)?.to_vec();
+    let (fx, fy) = (
+        rec.column(&table, fragments::CENTRE[0])?,
+        rec.column(&table, fragments::CENTRE[1])?,
+    );
     let spacing = rec.spacing();
     let mut counts = (0.0, 0.0);
     for i in 0..masses.len() {
@@ -85,11 +88,11 @@ fn disk_stats(rec: &Record, params: &Params) -> Result<DiskFragments, Acceptance
         }
     }
     let (_, snap) = rec.snapshot(0)?;
-    let x = rec.column(&snap, "x")?;
-    let y = rec.column(&snap, "y")?;
-    let vx = rec.column(&snap, "vx")?;
-    let vy = rec.column(&snap, "vy")?;
-    let mass = rec.column(&snap, "mass")?;
+    let x = rec.column(&snap, snapshot::X)?;
+    let y = rec.column(&snap, snapshot::Y)?;
+    let vx = rec.column(&snap, snapshot::VX)?;
+    let vy = rec.column(&snap, snapshot::VY)?;
+    let mass = rec.column(&snap, snapshot::MASS)?;
     let radius = params.radius;
     let n = x.len();
     let r: Vec<f64> = (0..n).map(|i| x[i].hypot(y[i])).collect();
@@ -179,12 +182,15 @@ fn disk_cracks(
         .snapshot(rec.summary.snapshots.len().saturating_sub(1))?
         .1;
     let (x, y, ids) = (
-        rec.column(&first, "x")?,
-        rec.column(&first, "y")?,
-        rec.column(&first, "id")?,
+        rec.column(&first, snapshot::X)?,
+        rec.column(&first, snapshot::Y)?,
+        rec.column(&first, snapshot::ID)?,
     );
-    let failed =
-        crate::cracks::failed_by_id(ids, rec.column(last, "id")?, rec.column(last, "damage")?);
+    let failed = crate::cracks::failed_by_id(
+        ids,
+        rec.column(last, snapshot::ID)?,
+        rec.column(last, snapshot::DAMAGE)?,
+    );
     Ok(crate::cracks::crack_orientation(
         x,
         y,
@@ -201,7 +207,7 @@ impl Verification for Params {
         let mut lowest = f64::INFINITY;
         for s in &rec.summary.snapshots {
             let snap = (rec.read_snapshot)(rec.dir, s)?;
-            for c in ["x", "y"] {
+            for c in [snapshot::X, snapshot::Y] {
                 lowest = rec.column(&snap, c)?.iter().cloned().fold(lowest, f64::min);
             }
         }

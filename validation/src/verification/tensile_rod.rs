@@ -3,7 +3,7 @@
 
 use super::{AcceptanceError, Record, Verification};
 use crate::check::Check;
-use crate::record::{FLAWS_FILE, Flaws, read_csv_snapshot, read_flaws};
+use crate::record::{FLAWS_FILE, Flaws, fragments, read_csv_snapshot, read_flaws, snapshot};
 use serde::Deserialize;
 use shatter_cases::spec::SeedingName;
 use std::path::Path;
@@ -52,9 +52,9 @@ pub fn rod_fragments(run_dir: &Path) -> Result<RodFragments, AcceptanceError> {
 
 fn rod_fragment_stats(rec: &Record, params: &Params) -> Result<RodFragments, AcceptanceError> {
     let table = rec.fragments()?;
-    let masses = rec.column(&table, "mass")?.to_vec();
-    let xmin = rec.column(&table, "xmin")?.to_vec();
-    let xmax = rec.column(&table, "xmax")?.to_vec();
+    let masses = rec.column(&table, fragments::MASS)?.to_vec();
+    let xmin = rec.column(&table, fragments::XMIN)?.to_vec();
+    let xmax = rec.column(&table, fragments::XMAX)?.to_vec();
     let total: f64 = masses.iter().sum();
     let big: Vec<usize> = (0..masses.len())
         .filter(|&i| masses[i] >= 0.01 * total)
@@ -164,8 +164,8 @@ fn failed_weak_fraction(rec: &Record) -> Result<Option<(f64, usize)>, Acceptance
     let median = all[all.len() / 2];
     let (_, snap) = rec.snapshot(0)?;
     let failed = crate::weibull::weakest_flaws_of_failed(
-        rec.column(&snap, "id")?,
-        rec.column(&snap, "damage")?,
+        rec.column(&snap, snapshot::ID)?,
+        rec.column(&snap, snapshot::DAMAGE)?,
         &weakest,
     );
     if failed.is_empty() {

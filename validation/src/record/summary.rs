@@ -1,171 +1,14 @@
-//! Reading a run's recorded outputs.
-//!
-//! A run directory holds `summary.json` ([`RunSummary`]: the case as run, dimension,
-//! particle count, timing, outcome, energy, snapshot list, checks), snapshot CSVs (columns such as x, y,
-//! vx, vy, rho, p, e, h, mass, material, damage, plastic_strain, sxx, syy, sxy, in SI
-//! units) and time-series CSVs (e.g. time, kinetic, internal, boundary_work, total).
-//! CSVs are a header row of names then rows of comma-separated numbers, no quoting.
+//! `summary.json`: what a run was, how it went and where its files are.
 
+use super::{RecordError, SnapshotRef, read_text};
 use crate::check::Check;
 use serde::{Deserialize, Serialize};
 use shatter_cases::spec::{CaseSpec, LoadingSpec, MaterialSpec, PackageName};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Errors reading recorded outputs; each names the file (and line, for CSVs).
-#[derive(Debug, thiserror::Error)]
-pub enum RecordError {
-    /// The file could not be read.
-    #[error("{path}: {source}")]
-    Io {
-        /// File.
-        path: PathBuf,
-        /// Cause.
-        source: std::io::Error,
-    },
-    /// A CSV line could not be parsed.
-    #[error("{path}:{line}: {message}")]
-    Csv {
-        /// File.
-        path: PathBuf,
-        /// 1-based line number.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A file does not match the record's manifest (missing, cut short or changed).
-    #[error("{path} {what}")]
-    Damaged {
-        /// File.
-        path: PathBuf,
-        /// What is wrong with it, e.g. `is truncated (512 of 2048 bytes)`.
-        what: String,
-    },
-    /// The summary is not valid JSON for a [`RunSummary`].
-    #[error("{path}: {source}")]
-    Json {
-        /// File.
-        path: PathBuf,
-        /// Cause (with its line and column).
-        source: serde_json::Error,
-    },
-}
-
-/// The flaw table of a damage run, one row per Weibull flaw: the node that carries
-/// it and its activation strain.
-pub const FLAWS_FILE: &str = "flaws.csv";
-/// The columns of [`FLAWS_FILE`], in order.
-pub const FLAW_COLUMNS: [&str; 2] = ["node", "threshold"];
-/// The columns of a probe's VISAR trace ([`visar_file`]), in order: time (s) and
-/// the velocity the probe records (m/s).
-pub const VISAR_COLUMNS: [&str; 2] = ["time", "velocity"];
-
-/// The file of probe `probe`'s VISAR trace in a run directory.
-pub fn visar_file(probe: &str) -> String {
-    format!("visar_{probe}.csv")
-}
-
-/// A run's Weibull flaws, as [`FLAWS_FILE`] holds them.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Flaws {
-    /// The node of each flaw (an index of the initial particles).
-    pub node: Vec<f64>,
-    /// The activation strain of each flaw.
-    pub threshold: Vec<f64>,
-}
-
-/// Reads a flaw table written with [`FLAW_COLUMNS`].
-pub fn read_flaws(path: impl AsRef<Path>) -> Result<Flaws, RecordError> {
-    let [node, threshold] = read_columns(path.as_ref(), FLAW_COLUMNS)?;
-    Ok(Flaws { node, threshold })
-}
-
-/// Reads probe `probe`'s VISAR trace in `run_dir`: (times, velocities).
-pub fn read_visar(run_dir: &Path, probe: &str) -> Result<(Vec<f64>, Vec<f64>), RecordError> {
-    let [t, v] = read_columns(&run_dir.join(visar_file(probe)), VISAR_COLUMNS)?;
-    Ok((t, v))
-}
-
-/// The named columns of the table at `path`, or an error naming the first missing.
-fn read_columns<const N: usize>(
-    path: &Path,
-    names: [&str; N],
-) -> Result<[Vec<f64>; N], RecordError> {
-    let table = read_time_series_csv(path)?;
-    let mut out: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
-    for (o, name) in out.iter_mut().zip(names) {
-        *o = table
-            .column(name)
-            .ok_or_else(|| RecordError::Csv {
-                path: path.to_owned(),
-                line: 1,
-                message: format!("no column `{name}`"),
-            })?
-            .to_vec();
-    }
-    Ok(out)
-}
-
-/// The first columns of every run's `history.csv`, in order (probe velocities follow
-/// as `<probe>_vx`, `<probe>_vy`).
-pub const HISTORY_COLUMNS: [&str; 8] = [
-    "time",
-    "kinetic",
-    "internal",
-    "boundary_work",
-    "total",
-    "energy_error",
-    "dt",
-    "min_pair_distance",
-];
-
-/// One entry of the summary's snapshot list.
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
-pub struct SnapshotRef {
-    /// Simulation time (s).
-    pub time: f64,
-    /// The snapshot's table, relative to the run directory: the CSV file, or the
-    /// Parquet file when the run wrote no CSV.
-    pub file: String,
-    /// The same table as Parquet (typed columns, the CSV's names), when written.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub parquet: Option<String>,
-    /// The snapshot as a VTK XML unstructured grid (`.vtu`), when written.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub vtk: Option<String>,
-}
-
-impl SnapshotRef {
-    /// A snapshot recorded as the CSV table `file` only.
-    pub fn csv(time: f64, file: impl Into<String>) -> Self {
-        SnapshotRef {
-            time,
-            file: file.into(),
-            parquet: None,
-            vtk: None,
-        }
-    }
-
-    /// Every file of the snapshot, the table first.
-    pub fn files(&self) -> Vec<&str> {
-        let mut files = vec![self.file.as_str()];
-        for f in [&self.parquet, &self.vtk].into_iter().flatten() {
-            if *f != self.file {
-                files.push(f);
-            }
-        }
-        files
-    }
-}
-
-/// Reads a snapshot of a run directory. The checks take one so that the program can
-/// read Parquet where the run wrote it; [`read_csv_snapshot`] reads the CSV table.
-pub type SnapshotReader<'r> = &'r dyn Fn(&Path, &SnapshotRef) -> Result<Snapshot, RecordError>;
-
-/// Reads the snapshot's table `file` in `run_dir` as CSV.
-pub fn read_csv_snapshot(run_dir: &Path, snapshot: &SnapshotRef) -> Result<Snapshot, RecordError> {
-    read_snapshot(run_dir.join(&snapshot.file))
-}
+/// The summary of a run, in its run directory.
+pub const SUMMARY_FILE: &str = "summary.json";
 
 /// `summary.json` of a run: what the run was (its resolved case and materials), how it
 /// went (outcome, monitor, energy budget), where its files are, and the checks.
@@ -412,7 +255,7 @@ impl RunSummary {
             flaw_volume: None,
             flaws: None,
             fragments: None,
-            history: "history.csv".into(),
+            history: super::HISTORY_FILE.into(),
             initial_dt: 1e-3,
             manifest: Vec::new(),
             materials: BTreeMap::new(),
@@ -456,142 +299,22 @@ impl RunSummary {
     }
 }
 
-/// A table of named columns, stored column-major.
-#[derive(Clone, Debug, PartialEq, Default)]
-pub struct Snapshot {
-    /// Column names, in file order.
-    pub columns: Vec<String>,
-    /// `data[c][row]`: one vector per column, all of the same length.
-    pub data: Vec<Vec<f64>>,
-}
-
-/// A time series has the same layout as a snapshot.
-pub type TimeSeries = Snapshot;
-
-impl Snapshot {
-    /// Column `name`, if present.
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.columns
-            .iter()
-            .position(|c| c == name)
-            .map(|i| self.data[i].as_slice())
-    }
-
-    /// Number of rows.
-    pub fn n_rows(&self) -> usize {
-        self.data.first().map_or(0, Vec::len)
-    }
-
-    /// Parse CSV text; `path` only names the source in errors. Blank lines are skipped;
-    /// fields are trimmed; values parse as f64 (so `NaN` and `inf` are accepted).
-    pub fn parse_csv(text: &str, path: &Path) -> Result<Self, RecordError> {
-        let err = |line: usize, message: String| RecordError::Csv {
-            path: path.to_owned(),
-            line,
-            message,
-        };
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines
-            .next()
-            .ok_or_else(|| err(1, "empty file, no header".into()))?;
-        let columns: Vec<String> = header.split(',').map(|s| s.trim().to_owned()).collect();
-        for (i, c) in columns.iter().enumerate() {
-            if c.is_empty() {
-                return Err(err(1, format!("empty column name at position {}", i + 1)));
-            }
-            if columns[..i].contains(c) {
-                return Err(err(1, format!("duplicate column {c:?}")));
-            }
-        }
-        let mut data = vec![Vec::new(); columns.len()];
-        for (i, line) in lines {
-            let fields: Vec<&str> = line.split(',').collect();
-            if fields.len() != columns.len() {
-                return Err(err(
-                    i + 1,
-                    format!("{} fields, header has {}", fields.len(), columns.len()),
-                ));
-            }
-            for (col, (f, name)) in data.iter_mut().zip(fields.iter().zip(&columns)) {
-                let v = f.trim().parse::<f64>().map_err(|_| {
-                    err(
-                        i + 1,
-                        format!("column {name:?}: {:?} is not a number", f.trim()),
-                    )
-                })?;
-                col.push(v);
-            }
-        }
-        Ok(Self { columns, data })
-    }
-}
-
-fn read_text(path: &Path) -> Result<String, RecordError> {
-    std::fs::read_to_string(path).map_err(|source| RecordError::Io {
-        path: path.to_owned(),
-        source,
-    })
-}
-
-/// Read a snapshot CSV.
-pub fn read_snapshot(path: impl AsRef<Path>) -> Result<Snapshot, RecordError> {
-    let path = path.as_ref();
-    Snapshot::parse_csv(&read_text(path)?, path)
-}
-
-/// Read a time-series CSV (same format as a snapshot).
-pub fn read_time_series_csv(path: impl AsRef<Path>) -> Result<TimeSeries, RecordError> {
-    read_snapshot(path)
-}
-
 /// Read `summary.json` of the run directory `run_dir`.
 pub fn read_summary(run_dir: impl AsRef<Path>) -> Result<RunSummary, RecordError> {
-    let path = run_dir.as_ref().join("summary.json");
+    let path = run_dir.as_ref().join(SUMMARY_FILE);
     serde_json::from_str(&read_text(&path)?).map_err(|source| RecordError::Json { path, source })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::record::read_snapshot;
 
     fn temp_dir(tag: &str) -> PathBuf {
         let d =
             std::env::temp_dir().join(format!("shatter-validation-{tag}-{}", std::process::id()));
         std::fs::create_dir_all(&d).unwrap();
         d
-    }
-
-    #[test]
-    fn snapshot_columns() {
-        let s = Snapshot::parse_csv(
-            "x,rho, p\n0.0,1.0,2.5\n\n0.5, 0.125 ,NaN\r\n",
-            Path::new("s.csv"),
-        )
-        .unwrap();
-        assert_eq!(s.columns, ["x", "rho", "p"]);
-        assert_eq!(s.n_rows(), 2);
-        assert_eq!(s.column("rho").unwrap(), &[1.0, 0.125]);
-        assert!(s.column("p").unwrap()[1].is_nan());
-        assert!(s.column("vx").is_none());
-        let h = Snapshot::parse_csv("time,total\n", Path::new("h.csv")).unwrap();
-        assert_eq!(h.n_rows(), 0);
-    }
-
-    #[test]
-    fn csv_errors_name_file_and_line() {
-        let e = Snapshot::parse_csv("x,rho\n1,2\n3\n", Path::new("run/s.csv")).unwrap_err();
-        assert_eq!(e.to_string(), "run/s.csv:3: 1 fields, header has 2");
-        let e = Snapshot::parse_csv("x,rho\n1,2\n3,abc\n", Path::new("s.csv")).unwrap_err();
-        assert!(matches!(e, RecordError::Csv { line: 3, .. }), "{e}");
-        assert!(e.to_string().contains("\"rho\""));
-        let e = Snapshot::parse_csv("x,x\n", Path::new("s.csv")).unwrap_err();
-        assert!(matches!(e, RecordError::Csv { line: 1, .. }));
-        assert!(Snapshot::parse_csv("", Path::new("s.csv")).is_err());
-        let e = read_snapshot("/nonexistent/shatter/s.csv").unwrap_err();
-        assert!(e.to_string().starts_with("/nonexistent/shatter/s.csv:"));
     }
 
     #[test]
