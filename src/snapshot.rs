@@ -28,6 +28,7 @@ use crate::io::{CsvTable, WriteError, write_atomic};
 use crate::table::{Cells, FloatFormat, Table};
 use polars::prelude::{DataFrame, DataType};
 use shatter_solver::Simulation;
+use shatter_validation::record::snapshot as column;
 use shatter_validation::{RecordError, Snapshot, SnapshotRef};
 use std::path::Path;
 
@@ -76,30 +77,30 @@ impl Fields {
         order.sort_by_key(|&i| s.id[i]);
         let float = |f: &dyn Fn(usize) -> f64| Values::Float(order.iter().map(|&i| f(i)).collect());
         let mut columns: Vec<(&'static str, Values)> = Vec::new();
-        for (k, name) in ["x", "y", "z"].into_iter().take(D).enumerate() {
+        for (k, name) in column::POSITION.into_iter().take(D).enumerate() {
             columns.push((name, float(&|i| s.position[i][k])));
         }
-        for (k, name) in ["vx", "vy", "vz"].into_iter().take(D).enumerate() {
+        for (k, name) in column::VELOCITY.into_iter().take(D).enumerate() {
             columns.push((name, float(&|i| s.velocity[i][k])));
         }
-        columns.push(("rho", float(&|i| s.density[i])));
+        columns.push((column::DENSITY, float(&|i| s.density[i])));
         columns.push((
-            "p",
+            column::PRESSURE,
             float(&|i| {
                 sim.scene.materials[s.material[i] as usize]
                     .eos
                     .pressure(s.density[i], s.specific_internal_energy[i])
             }),
         ));
-        columns.push(("e", float(&|i| s.specific_internal_energy[i])));
-        columns.push(("h", float(&|i| s.smoothing_length[i])));
-        columns.push(("mass", float(&|i| s.mass[i])));
+        columns.push((column::ENERGY, float(&|i| s.specific_internal_energy[i])));
+        columns.push((column::SMOOTHING_LENGTH, float(&|i| s.smoothing_length[i])));
+        columns.push((column::MASS, float(&|i| s.mass[i])));
         columns.push((
-            "material",
+            column::MATERIAL,
             Values::Index(order.iter().map(|&i| s.material[i] as u32).collect()),
         ));
         columns.push((
-            "id",
+            column::ID,
             Values::Index(order.iter().map(|&i| s.id[i]).collect()),
         ));
         let mut deviatoric_stress = None;
@@ -107,21 +108,9 @@ impl Fields {
         // S_xy in 2-D; all six independent components of the symmetric S in 3-D (S_zz
         // = -S_xx - S_yy to round-off, written so that no reader has to know that).
         if strength {
-            columns.push(("damage", float(&|i| s.damage[i])));
-            columns.push(("plastic_strain", float(&|i| s.plastic_strain[i])));
-            let components: &[(&'static str, usize, usize)] = match D {
-                1 => &[("sxx", 0, 0)],
-                2 => &[("sxx", 0, 0), ("syy", 1, 1), ("sxy", 0, 1)],
-                _ => &[
-                    ("sxx", 0, 0),
-                    ("syy", 1, 1),
-                    ("szz", 2, 2),
-                    ("sxy", 0, 1),
-                    ("sxz", 0, 2),
-                    ("syz", 1, 2),
-                ],
-            };
-            for &(name, a, b) in components {
+            columns.push((column::DAMAGE, float(&|i| s.damage[i])));
+            columns.push((column::PLASTIC_STRAIN, float(&|i| s.plastic_strain[i])));
+            for &(name, a, b) in column::deviatoric_stress_components(D) {
                 columns.push((name, float(&|i| s.deviatoric_stress[i][(a, b)])));
             }
             deviatoric_stress = Some(
@@ -149,7 +138,7 @@ impl Fields {
         }
         if let Some(labels) = fragments {
             columns.push((
-                "fragment",
+                column::FRAGMENT,
                 Values::Fragment(
                     order
                         .iter()
@@ -233,16 +222,14 @@ impl Fields {
             out
         };
         let mut point = vec![Attribute::DataArray(
-            DataArray::vectors("velocity").with_data(padded(["vx", "vy", "vz"])),
+            DataArray::vectors("velocity").with_data(padded(column::VELOCITY)),
         )];
-        let in_vectors = ["x", "y", "z", "vx", "vy", "vz"];
-        let in_tensor = ["sxx", "syy", "szz", "sxy", "sxz", "syz"];
         for (name, values) in &self.columns {
-            if in_vectors.contains(name) {
+            if column::POSITION.contains(name) || column::VELOCITY.contains(name) {
                 continue;
             }
-            if in_tensor.contains(name) {
-                if *name == "sxx"
+            if column::DEVIATORIC_STRESS.contains(name) {
+                if *name == column::SXX
                     && let Some(t) = &self.deviatoric_stress
                 {
                     let flat: Vec<f64> = t.iter().flatten().copied().collect();
@@ -266,7 +253,7 @@ impl Fields {
             ));
         }
         let piece = UnstructuredGridPiece {
-            points: padded(["x", "y", "z"]).into(),
+            points: padded(column::POSITION).into(),
             cells: Cells {
                 cell_verts: VertexNumbers::XML {
                     connectivity: (0..n as u64).collect(),

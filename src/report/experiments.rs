@@ -6,6 +6,7 @@ use super::units::scaled;
 use crate::snapshot::read_recorded;
 use shatter_reports::{ChartSpec, Report, Series, SeriesStyle, fmt_sig, line_chart};
 use shatter_validation::RunSummary;
+use shatter_validation::record::snapshot as column;
 use shatter_validation::verification::tube_analysis_with;
 
 /// A flyer plate's free-surface trace over the idealised two-wave trace, with the VISAR
@@ -99,7 +100,7 @@ pub(super) fn taylor_outline(page: &mut Report, ctx: &mut Ctx, run: &Run, s: &Ru
     let Ok(snap) = read_recorded(&run.dir, last) else {
         return;
     };
-    let (Some(r), Some(z)) = (snap.column("x"), snap.column("y")) else {
+    let (Some(r), Some(z)) = (snap.column(column::X), snap.column(column::Y)) else {
         return;
     };
     let bands = ((t.final_length / spacing).ceil() as usize).max(1);

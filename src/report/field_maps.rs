@@ -4,6 +4,7 @@ use super::context::Ctx;
 use super::run::Run;
 use super::units::{fmt_time, is_constant, length_unit, max_abs, range, scaled, stress_unit};
 use shatter_reports::{Colormap, FieldMap, Report, fmt_sig, render_field_map};
+use shatter_validation::record::snapshot as column;
 use shatter_validation::{RunSummary, Snapshot};
 
 /// One field map of a snapshot: file-name key, colour-bar label, the values, the
@@ -40,7 +41,7 @@ pub(super) fn field_maps_2d(
     t: f64,
     tu: (&str, f64),
 ) {
-    let (Some(x), Some(y)) = (snap.column("x"), snap.column("y")) else {
+    let (Some(x), Some(y)) = (snap.column(column::X), snap.column(column::Y)) else {
         ctx.note_skip(
             page,
             format!("{}: snapshot has no x, y columns.", run.label),
@@ -89,9 +90,9 @@ pub(super) fn field_maps_2d(
         f
     };
     let mut maps: Vec<MapEntry> = Vec::new();
-    if let Some(rho) = snap.column("rho") {
+    if let Some(rho) = snap.column(column::DENSITY) {
         maps.push((
-            "rho".into(),
+            column::DENSITY.into(),
             "density ρ (kg/m³)".into(),
             rho.to_vec(),
             Colormap::Viridis,
@@ -99,10 +100,10 @@ pub(super) fn field_maps_2d(
             "density".into(),
         ));
     }
-    if let Some(p) = snap.column("p") {
+    if let Some(p) = snap.column(column::PRESSURE) {
         let (u, f) = stress_unit(max_abs(p));
         maps.push((
-            "p".into(),
+            column::PRESSURE.into(),
             format!("pressure p ({u})"),
             scaled(p, f),
             Colormap::Diverging,
@@ -110,7 +111,7 @@ pub(super) fn field_maps_2d(
             "pressure".into(),
         ));
     }
-    for (col, sym) in [("vx", "vₓ"), ("vy", "vᵧ"), ("vz", "v_z")] {
+    for (col, sym) in [(column::VX, "vₓ"), (column::VY, "vᵧ"), (column::VZ, "v_z")] {
         if let Some(v) = snap.column(col) {
             maps.push((
                 col.into(),
@@ -123,12 +124,12 @@ pub(super) fn field_maps_2d(
         }
     }
     if let (Some(sxx), Some(syy), Some(szz), Some(sxy), Some(sxz), Some(syz)) = (
-        snap.column("sxx"),
-        snap.column("syy"),
-        snap.column("szz"),
-        snap.column("sxy"),
-        snap.column("sxz"),
-        snap.column("syz"),
+        snap.column(column::SXX),
+        snap.column(column::SYY),
+        snap.column(column::SZZ),
+        snap.column(column::SXY),
+        snap.column(column::SXZ),
+        snap.column(column::SYZ),
     ) {
         // 3-D: the full deviatoric stress; von Mises σ_eq = √(3/2 S:S).
         let vm: Vec<f64> = (0..sxx.len())
@@ -139,9 +140,11 @@ pub(super) fn field_maps_2d(
             })
             .collect();
         maps.push(von_mises_map(&vm, "√(3/2 S:S)"));
-    } else if let (Some(sxx), Some(syy), Some(sxy)) =
-        (snap.column("sxx"), snap.column("syy"), snap.column("sxy"))
-    {
+    } else if let (Some(sxx), Some(syy), Some(sxy)) = (
+        snap.column(column::SXX),
+        snap.column(column::SYY),
+        snap.column(column::SXY),
+    ) {
         // Plane strain: S_zz = -(S_xx + S_yy); von Mises σ_eq = √(3/2 S:S).
         let vm: Vec<f64> = (0..sxx.len())
             .map(|i| {
@@ -152,9 +155,9 @@ pub(super) fn field_maps_2d(
             .collect();
         maps.push(von_mises_map(&vm, "√(3/2 S:S) with S_zz = −(S_xx + S_yy)"));
     }
-    if let Some(ep) = snap.column("plastic_strain") {
+    if let Some(ep) = snap.column(column::PLASTIC_STRAIN) {
         maps.push((
-            "plastic_strain".into(),
+            column::PLASTIC_STRAIN.into(),
             "plastic strain εₚ (–)".into(),
             ep.to_vec(),
             Colormap::Viridis,
@@ -162,10 +165,10 @@ pub(super) fn field_maps_2d(
             "equivalent plastic strain".into(),
         ));
     }
-    let damage = snap.column("damage");
+    let damage = snap.column(column::DAMAGE);
     if let Some(d) = damage {
         maps.push((
-            "damage".into(),
+            column::DAMAGE.into(),
             "damage D (–)".into(),
             d.to_vec(),
             Colormap::Damage,
@@ -202,7 +205,7 @@ pub(super) fn field_maps_2d(
         );
     }
     // Intact material only: the fragments, coloured by their axial velocity.
-    if let (Some(d), Some(vx)) = (damage, snap.column("vx")) {
+    if let (Some(d), Some(vx)) = (damage, snap.column(column::VX)) {
         let threshold = shatter_solver::fragments::DEFAULT_DAMAGE_THRESHOLD;
         if d.iter().any(|&v| v > 0.0) && !d.iter().any(|&v| v >= threshold) {
             page.text(format!(
@@ -222,7 +225,7 @@ pub(super) fn field_maps_2d(
             );
             let radial: Vec<f64>;
             let fields: Vec<(&str, &str, &[f64], Colormap)> = if disk {
-                let vy = snap.column("vy").unwrap_or(vx);
+                let vy = snap.column(column::VY).unwrap_or(vx);
                 radial = (0..x.len())
                     .map(|i| {
                         let r = x[i].hypot(y[i]);

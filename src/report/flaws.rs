@@ -7,6 +7,7 @@ use crate::snapshot::read_recorded;
 use shatter_cases::spec::SeedingName;
 use shatter_reports::{ChartSpec, Report, Scale, fmt_sig, histogram_with_expectation};
 use shatter_validation::RunSummary;
+use shatter_validation::record::snapshot as column;
 
 /// `bins` logarithmic bins spanning [lo, hi] (0 < lo < hi), widened by 1e-9 at each
 /// end so the extremes fall inside: their bins + 1 edges.
@@ -177,7 +178,7 @@ pub(super) fn failed_node_thresholds(
     let Ok(snap) = read_recorded(&run.dir, last) else {
         return;
     };
-    let (Some(ids), Some(damage)) = (snap.column("id"), snap.column("damage")) else {
+    let (Some(ids), Some(damage)) = (snap.column(column::ID), snap.column(column::DAMAGE)) else {
         return;
     };
     let failed = shatter_validation::weibull::weakest_flaws_of_failed(ids, damage, &weakest);

@@ -8,6 +8,8 @@ use shatter_reports::{
     ChartSpec, Colormap, FieldMap, Report, fmt_sig, loglog_cumulative_mass, render_field_map,
 };
 use shatter_validation::RunSummary;
+use shatter_validation::record::snapshot as column;
+use shatter_validation::record::{fragments, fragments_file};
 use shatter_validation::verification::{disk_fragments_with, rod_fragments, tube_analysis_with};
 
 pub(super) fn fragments(
@@ -19,13 +21,13 @@ pub(super) fn fragments(
 ) {
     let mut curves: Vec<(String, Vec<f64>)> = Vec::new();
     for (i, snap) in s.snapshots.iter().enumerate() {
-        let path = run.dir.join(format!("fragments_{i:03}.csv"));
+        let path = run.dir.join(fragments_file(i));
         if !path.exists() {
             continue;
         }
         match shatter_validation::read_time_series_csv(&path) {
             Ok(t) => {
-                if let Some(m) = t.column("mass") {
+                if let Some(m) = t.column(fragments::MASS) {
                     curves.push((fmt_time(snap.time, tu), m.to_vec()));
                 }
             }
@@ -54,7 +56,7 @@ pub(super) fn fragments(
                 .snapshots
                 .last()
                 .and_then(|l| read_recorded(&run.dir, l).ok())
-                .and_then(|snap| snap.column("mass").map(|m| m.iter().sum::<f64>()));
+                .and_then(|snap| snap.column(column::MASS).map(|m| m.iter().sum::<f64>()));
             match (rod_length, total_mass) {
                 (Some(l), Some(m)) if l > 0.0 => {
                     let mass = m * f.expected_size / l;
@@ -165,11 +167,11 @@ pub(super) fn crack_direction_map(
         return;
     };
     let (Some(x), Some(y), Some(ids), Some(last_ids), Some(damage), Some(spacing)) = (
-        first.column("x"),
-        first.column("y"),
-        first.column("id"),
-        last.column("id"),
-        last.column("damage"),
+        first.column(column::X),
+        first.column(column::Y),
+        first.column(column::ID),
+        last.column(column::ID),
+        last.column(column::DAMAGE),
         Some(s.spacing),
     ) else {
         return;

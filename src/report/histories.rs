@@ -7,6 +7,8 @@ use shatter_reports::{
     ChartSpec, LegendPosition, Report, Scale, Series, SeriesStyle, fmt_sig, line_chart,
 };
 use shatter_validation::RunSummary;
+use shatter_validation::record::history;
+use shatter_validation::record::snapshot as column;
 
 pub(super) fn histories(
     page: &mut Report,
@@ -23,17 +25,24 @@ pub(super) fn histories(
             return;
         }
     };
-    let Some(time) = h.column("time") else { return };
+    let Some(time) = h.column(history::TIME) else {
+        return;
+    };
     let ts = scaled(time, tu.1);
     let x_label = format!("time t ({})", tu.0);
     let eu = energy_unit(s.dimension);
     let e0 = s.energy.initial_total;
-    let cols = ["kinetic", "internal", "boundary_work", "total"];
+    let cols = [
+        history::KINETIC,
+        history::INTERNAL,
+        history::BOUNDARY_WORK,
+        history::TOTAL,
+    ];
     if cols.iter().all(|c| h.column(c).is_some()) {
-        let kin = h.column("kinetic").unwrap();
-        let int = h.column("internal").unwrap();
-        let work = h.column("boundary_work").unwrap();
-        let tot = h.column("total").unwrap();
+        let kin = h.column(history::KINETIC).unwrap();
+        let int = h.column(history::INTERNAL).unwrap();
+        let work = h.column(history::BOUNDARY_WORK).unwrap();
+        let tot = h.column(history::TOTAL).unwrap();
         let budget: Vec<f64> = work.iter().map(|w| e0 + w).collect();
         let mut series = vec![
             Series::line("kinetic", &ts, kin),
@@ -76,7 +85,7 @@ pub(super) fn histories(
             |p| line_chart(p, &spec, &series),
         );
     }
-    if let Some(err) = h.column("energy_error") {
+    if let Some(err) = h.column(history::ENERGY_ERROR) {
         let abs: Vec<f64> = err.iter().map(|e| e.abs()).collect();
         if abs.iter().all(|e| *e == 0.0) {
             page.text("The energy error is exactly 0 at every recorded time.");
@@ -115,7 +124,7 @@ pub(super) fn histories(
             );
         }
     }
-    if let Some(dt) = h.column("dt") {
+    if let Some(dt) = h.column(history::DT) {
         if dt.iter().any(|d| *d > 0.0) {
             let dts = scaled(dt, tu.1);
             let spec = ChartSpec::new(
@@ -138,7 +147,7 @@ pub(super) fn histories(
             );
         }
     }
-    let base_cols = shatter_validation::record::HISTORY_COLUMNS;
+    let base_cols = history::HISTORY_COLUMNS;
     let probes: Vec<(String, &[f64])> = h
         .columns
         .iter()
@@ -146,9 +155,9 @@ pub(super) fn histories(
         .filter_map(|c| {
             let (probe, comp) = c.rsplit_once('_')?;
             let sym = match comp {
-                "vx" => "vₓ",
-                "vy" => "vᵧ",
-                "vz" => "v_z",
+                column::VX => "vₓ",
+                column::VY => "vᵧ",
+                column::VZ => "v_z",
                 _ => return None,
             };
             Some((format!("{probe}: mean {sym}"), h.column(c)?))

@@ -4,6 +4,7 @@ use super::context::Ctx;
 use super::run::Run;
 use super::units::{fmt_time, length_unit, max_abs, range, scaled, stress_unit};
 use shatter_reports::{ChartSpec, Report, Series, SeriesStyle, line_chart};
+use shatter_validation::record::snapshot as column;
 use shatter_validation::verification::{Reference, reference_of};
 use shatter_validation::verification::{piston_reference, sod_reference_profile};
 use shatter_validation::{RunSummary, Snapshot};
@@ -29,9 +30,9 @@ pub(super) fn reference_1d(
                     label: "exact Riemann solution (Toro 2009)".into(),
                     view: None,
                     fields: vec![
-                        ("rho", states.iter().map(|g| g.rho).collect()),
-                        ("p", states.iter().map(|g| g.p).collect()),
-                        ("vx", states.iter().map(|g| g.u).collect()),
+                        (column::DENSITY, states.iter().map(|g| g.rho).collect()),
+                        (column::PRESSURE, states.iter().map(|g| g.p).collect()),
+                        (column::VX, states.iter().map(|g| g.u).collect()),
                     ],
                 })
                 .map_err(|e| e.to_string()),
@@ -54,10 +55,10 @@ pub(super) fn reference_1d(
                             grid[grid.len() - 1].min(1.5 * sol.front_positions(t).0),
                         )),
                         fields: vec![
-                            ("rho", f(|s| s.rho)),
-                            ("p", f(|s| s.p)),
-                            ("vx", f(|s| s.u)),
-                            ("sxx", f(|s| s.sxx)),
+                            (column::DENSITY, f(|s| s.rho)),
+                            (column::PRESSURE, f(|s| s.p)),
+                            (column::VX, f(|s| s.u)),
+                            (column::SXX, f(|s| s.sxx)),
                         ],
                     }
                 })
@@ -76,7 +77,7 @@ pub(super) fn profiles_1d(
     t: f64,
     tu: (&str, f64),
 ) {
-    let Some(x_unsorted) = snap.column("x") else {
+    let Some(x_unsorted) = snap.column(column::X) else {
         ctx.note_skip(page, format!("{}: snapshot has no x column.", run.label));
         return;
     };
@@ -116,10 +117,10 @@ pub(super) fn profiles_1d(
         ))
     ));
     let fields: [(&str, &str, &str); 4] = [
-        ("rho", "density", "ρ"),
-        ("p", "pressure", "p"),
-        ("vx", "velocity", "vₓ"),
-        ("sxx", "deviatoric stress", "Sₓₓ"),
+        (column::DENSITY, "density", "ρ"),
+        (column::PRESSURE, "pressure", "p"),
+        (column::VX, "velocity", "vₓ"),
+        (column::SXX, "deviatoric stress", "Sₓₓ"),
     ];
     for (col, name, sym) in fields {
         let Some(v) = snap.column(col).map(sorted) else {
@@ -130,8 +131,8 @@ pub(super) fn profiles_1d(
             .as_ref()
             .and_then(|r| r.fields.iter().find(|(c, _)| *c == col));
         let (unit, factor) = match col {
-            "rho" => ("kg/m³", 1.0),
-            "vx" => ("m/s", 1.0),
+            column::DENSITY => ("kg/m³", 1.0),
+            column::VX => ("m/s", 1.0),
             _ => stress_unit(max_abs(v).max(reference_values.map_or(0.0, |(_, r)| max_abs(r)))),
         };
         let vs = scaled(v, factor);

@@ -2,6 +2,7 @@
 
 use super::run::Run;
 use shatter_reports::{Report, fmt_sig};
+use shatter_validation::record::history;
 
 /// One row per run: how the stability monitor saw it.
 pub(super) fn stability_table(page: &mut Report, runs: &[Run]) {
@@ -11,13 +12,14 @@ pub(super) fn stability_table(page: &mut Report, runs: &[Run]) {
             let s = r.summary.as_ref()?;
             let m = &s.monitor;
             let spacing = s.spacing;
-            let min_pair = shatter_validation::read_time_series_csv(r.dir.join("history.csv"))
-                .ok()
-                .and_then(|h| {
-                    h.column("min_pair_distance")
-                        .map(|c| c.iter().cloned().fold(f64::INFINITY, f64::min))
-                })
-                .unwrap_or(f64::NAN);
+            let min_pair =
+                shatter_validation::read_time_series_csv(r.dir.join(history::HISTORY_FILE))
+                    .ok()
+                    .and_then(|h| {
+                        h.column(history::MIN_PAIR_DISTANCE)
+                            .map(|c| c.iter().cloned().fold(f64::INFINITY, f64::min))
+                    })
+                    .unwrap_or(f64::NAN);
             let warnings = m.warnings.len();
             Some(vec![
                 r.label.clone(),
