@@ -10,6 +10,22 @@ use std::collections::BTreeMap;
 use crate::lattice::lattice_kernel_sum;
 pub use crate::lattice::{base_spacing, jitter_points, lattice, lattice_touches, spacing};
 
+/// The solver's Mie-Grüneisen EOS from its spec: no pressure floor is -∞.
+pub fn mie_gruneisen(m: &MieGruneisenSpec) -> solver::MieGruneisen {
+    solver::MieGruneisen {
+        rho0: m.rho0,
+        c0: m.c0,
+        s1: m.s1,
+        s2: m.s2,
+        s3: m.s3,
+        gamma0: m.gamma0,
+        b: m.b,
+        eta_min: m.eta_min,
+        eta_max: m.eta_max,
+        min_pressure: m.min_pressure.unwrap_or(f64::NEG_INFINITY),
+    }
+}
+
 /// Solver material from its spec.
 pub fn material(name: &str, m: &MaterialSpec) -> solver::Material {
     let eos = match &m.eos {
@@ -18,32 +34,10 @@ pub fn material(name: &str, m: &MaterialSpec) -> solver::Material {
             rho0: *rho0,
             bulk_modulus: *bulk_modulus,
         },
-        EosSpec::MieGruneisen {
-            rho0,
-            c0,
-            s1,
-            s2,
-            s3,
-            gamma0,
-            b,
-            eta_min,
-            eta_max,
-            min_pressure,
-        } => solver::Eos::MieGruneisen(solver::MieGruneisen {
-            rho0: *rho0,
-            c0: *c0,
-            s1: *s1,
-            s2: *s2,
-            s3: *s3,
-            gamma0: *gamma0,
-            b: *b,
-            eta_min: *eta_min,
-            eta_max: *eta_max,
-            min_pressure: min_pressure.unwrap_or(f64::NEG_INFINITY),
-        }),
+        EosSpec::MieGruneisen(mg) => solver::Eos::MieGruneisen(mie_gruneisen(mg)),
     };
     let (rho0, gamma0) = match &m.eos {
-        EosSpec::MieGruneisen { rho0, gamma0, .. } => (*rho0, *gamma0),
+        EosSpec::MieGruneisen(mg) => (mg.rho0, mg.gamma0),
         EosSpec::Linear { rho0, .. } => (*rho0, 0.0),
         EosSpec::IdealGas { .. } => (1.0, 0.0),
     };

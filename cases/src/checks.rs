@@ -472,14 +472,14 @@ fn validate_material(
                 "modulus in Pa",
             )?;
         }
-        EosSpec::MieGruneisen {
+        EosSpec::MieGruneisen(MieGruneisenSpec {
             rho0,
             c0,
             eta_min,
             eta_max,
             min_pressure,
             ..
-        } => {
+        }) => {
             positive(path, source, &key("eos.rho0"), *rho0, "density in kg/m³")?;
             positive(path, source, &key("eos.c0"), *c0, "sound speed in m/s")?;
             if !(*eta_min > 0.0 && eta_min < eta_max) {

@@ -14,6 +14,7 @@
 //! carries and the EOS is evaluated with.
 
 use crate::roots::bisect;
+use shatter_cases::spec::MieGruneisenSpec;
 
 /// Mie-Grüneisen EOS in Steinberg's form, exactly as docs/physics.md §2 (after D. J.
 /// Steinberg, "Equation of state and strength properties of selected materials",
@@ -35,6 +36,22 @@ pub struct MieGruneisen {
     pub gamma0: f64,
     /// First-order volume correction b to γ0.
     pub b: f64,
+}
+
+impl From<&MieGruneisenSpec> for MieGruneisen {
+    /// The EOS a case's material states, without the bounds on η and the pressure
+    /// floor the solver applies.
+    fn from(m: &MieGruneisenSpec) -> Self {
+        MieGruneisen {
+            rho0: m.rho0,
+            c0: m.c0,
+            s1: m.s1,
+            s2: m.s2,
+            s3: m.s3,
+            gamma0: m.gamma0,
+            b: m.b,
+        }
+    }
 }
 
 impl MieGruneisen {

@@ -19,32 +19,43 @@ pub struct MaterialSpec {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum EosSpec {
-    IdealGas {
-        gamma: f64,
-    },
-    Linear {
-        rho0: f64,
-        bulk_modulus: f64,
-    },
-    MieGruneisen {
-        rho0: f64,
-        c0: f64,
-        s1: f64,
-        #[serde(default)]
-        s2: f64,
-        #[serde(default)]
-        s3: f64,
-        gamma0: f64,
-        #[serde(default)]
-        b: f64,
-        #[serde(default = "default_eta_min")]
-        eta_min: f64,
-        #[serde(default = "default_eta_max")]
-        eta_max: f64,
-        /// Pressure floor (Pa): the material cavitates below it (none when absent).
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        min_pressure: Option<f64>,
-    },
+    IdealGas { gamma: f64 },
+    Linear { rho0: f64, bulk_modulus: f64 },
+    MieGruneisen(MieGruneisenSpec),
+}
+
+/// A Mie-Grüneisen EOS in Steinberg's form: the Us-up fit (C0, S1, S2, S3), the
+/// Grüneisen γ0 with its volume correction b, the bounds on η = ρ/ρ0 inside which the
+/// fit is used and an optional pressure floor.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MieGruneisenSpec {
+    /// Reference density ρ0 (kg/m³).
+    pub rho0: f64,
+    /// Bulk sound speed C0 (m/s).
+    pub c0: f64,
+    /// Linear Us-up slope S1.
+    pub s1: f64,
+    /// Quadratic coefficient S2.
+    #[serde(default)]
+    pub s2: f64,
+    /// Cubic coefficient S3.
+    #[serde(default)]
+    pub s3: f64,
+    /// Grüneisen coefficient γ0.
+    pub gamma0: f64,
+    /// First-order volume correction b to γ0.
+    #[serde(default)]
+    pub b: f64,
+    /// Lower bound on η = ρ/ρ0 of the fit.
+    #[serde(default = "default_eta_min")]
+    pub eta_min: f64,
+    /// Upper bound on η = ρ/ρ0 of the fit.
+    #[serde(default = "default_eta_max")]
+    pub eta_max: f64,
+    /// Pressure floor (Pa): the material cavitates below it (none when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_pressure: Option<f64>,
 }
 
 fn default_eta_min() -> f64 {

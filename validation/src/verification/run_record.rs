@@ -6,7 +6,8 @@ use crate::record::{
     RecordError, RunSummary, Snapshot, SnapshotReader, read_summary, read_time_series_csv,
 };
 use shatter_cases::spec::{
-    CaseSpec, DamageSpec, EosSpec, LoadingSpec, MaterialSpec, ShapeSpec, StrengthSpec,
+    CaseSpec, DamageSpec, EosSpec, LoadingSpec, MaterialSpec, MieGruneisenSpec, ShapeSpec,
+    StrengthSpec,
 };
 use std::path::Path;
 
@@ -167,24 +168,7 @@ impl<'a> Record<'a> {
     /// Body `body`'s Mie-Grüneisen EOS.
     pub fn mie_gruneisen(&self, body: usize) -> Result<crate::MieGruneisen, AcceptanceError> {
         match self.material(body)?.eos {
-            EosSpec::MieGruneisen {
-                rho0,
-                c0,
-                s1,
-                s2,
-                s3,
-                gamma0,
-                b,
-                ..
-            } => Ok(crate::MieGruneisen {
-                rho0,
-                c0,
-                s1,
-                s2,
-                s3,
-                gamma0,
-                b,
-            }),
+            EosSpec::MieGruneisen(ref mg) => Ok(crate::MieGruneisen::from(mg)),
             _ => Err(self.missing(format!("a Mie-Grüneisen EOS for body {body}"))),
         }
     }
@@ -200,7 +184,9 @@ impl<'a> Record<'a> {
     /// ρ0 of body `body`'s EOS (linear or Mie-Grüneisen).
     pub fn rho0(&self, body: usize) -> Result<f64, AcceptanceError> {
         match self.material(body)?.eos {
-            EosSpec::Linear { rho0, .. } | EosSpec::MieGruneisen { rho0, .. } => Ok(rho0),
+            EosSpec::Linear { rho0, .. } | EosSpec::MieGruneisen(MieGruneisenSpec { rho0, .. }) => {
+                Ok(rho0)
+            }
             EosSpec::IdealGas { .. } => Err(self.missing(format!("rho0 of body {body}"))),
         }
     }
