@@ -136,29 +136,16 @@ fn run(cli: Cli) -> ExitCode {
         None => quick_suite(),
         Some(Command::Report { runs, out }) => match write_report(&runs, &out) {
             Ok(r) => {
-                println!(
-                    "report: {} ({} checks passed, {} failed, {} figures)",
-                    r.index.display(),
-                    r.passed,
-                    r.failed,
-                    r.images.len()
-                );
+                println!("{}", report_line(&r));
                 for s in &r.skipped {
                     println!("  note: {s}");
                 }
                 for s in &r.incomplete {
                     println!("  record incomplete: {s}");
                 }
-                if r.failed == 0 {
-                    ExitCode::SUCCESS
-                } else {
-                    ExitCode::FAILURE
-                }
+                checks_exit(r.failed == 0)
             }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(2)
-            }
+            Err(e) => input_error(e),
         },
         Some(Command::Ladder {
             case,
@@ -186,10 +173,7 @@ fn run(cli: Cli) -> ExitCode {
                     );
                     ExitCode::SUCCESS
                 }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
+                Err(e) => input_error(e),
             }
         }
         Some(Command::Bench {
@@ -255,16 +239,9 @@ fn run(cli: Cli) -> ExitCode {
                         Ok(r) => println!("report: {}", r.index.display()),
                         Err(e) => eprintln!("error: report not written: {e}"),
                     }
-                    if n.failed_checks == 0 {
-                        ExitCode::SUCCESS
-                    } else {
-                        ExitCode::FAILURE
-                    }
+                    checks_exit(n.failed_checks == 0)
                 }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
+                Err(e) => input_error(e),
             }
         }
         Some(Command::List) => {
@@ -310,10 +287,7 @@ fn run(cli: Cli) -> ExitCode {
                 },
             ) {
                 Ok(o) => o,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(e) => return input_error(e),
             };
             let s = &outcome.summary;
             println!(
@@ -347,11 +321,7 @@ fn run(cli: Cli) -> ExitCode {
                         }
                     }
                     println!("  {}", shatter_validation::Tally::of_checks(&checks));
-                    if outcome.failure.is_some() || checks.iter().any(|c| !c.passed) {
-                        ExitCode::FAILURE
-                    } else {
-                        ExitCode::SUCCESS
-                    }
+                    checks_exit(outcome.failure.is_none() && checks.iter().all(|c| c.passed))
                 }
                 Err(e) => {
                     eprintln!("error: {e}");
@@ -376,10 +346,7 @@ fn load_or_report(
 fn quick_suite() -> ExitCode {
     let cases = match load_catalogue("quick") {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return input_error(e),
     };
     let out = PathBuf::from("out/quick");
     let entries = run_suite(&cases, &out, true);
@@ -393,13 +360,7 @@ fn quick_suite() -> ExitCode {
     let dirs: Vec<PathBuf> = entries.iter().map(|e| e.dir.clone()).collect();
     let report_ok = match write_report(&dirs, &PathBuf::from("out/report")) {
         Ok(r) => {
-            println!(
-                "report: {} ({} checks passed, {} failed, {} figures)",
-                r.index.display(),
-                r.passed,
-                r.failed,
-                r.images.len()
-            );
+            println!("{}", report_line(&r));
             true
         }
         Err(e) => {
@@ -407,11 +368,34 @@ fn quick_suite() -> ExitCode {
             false
         }
     };
-    if failed == 0 && report_ok {
+    checks_exit(failed == 0 && report_ok)
+}
+
+/// The exit of a command that ends in checks: success when all `passed`, else 1.
+fn checks_exit(passed: bool) -> ExitCode {
+    if passed {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
     }
+}
+
+/// Prints the error that stopped a command before its checks (bad input, an
+/// unreadable record or folder) and exits 2.
+fn input_error(e: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(2)
+}
+
+/// The line a written report is announced with: its page and its counts.
+fn report_line(r: &shatter::report::ReportOutcome) -> String {
+    format!(
+        "report: {} ({} checks passed, {} failed, {} figures)",
+        r.index.display(),
+        r.passed,
+        r.failed,
+        r.images.len()
+    )
 }
 
 /// Peak resident memory of this process (VmHWM), in bytes, where /proc has it.
