@@ -88,31 +88,27 @@ pub(crate) fn typographic_minus(s: String) -> String {
 /// Tick label for a value that needs `sig` significant digits: plain for
 /// magnitudes in `[1e-3, 1e4)`, otherwise `m×10ⁿ` (or `10ⁿ` when m = 1).
 pub(crate) fn tick_label(v: f64, sig: usize) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return fmt_sig(v, sig);
-    }
-    let (mantissa, exp) = sci_parts(v, sig);
-    let s = if (-3..4).contains(&exp) {
+    scientific_label(v, sig, |exp| {
         let decimals = (sig as i32 - 1 - exp).max(0) as usize;
         format!("{v:.decimals$}")
-    } else if mantissa == "1" {
-        format!("10{}", superscript(exp))
-    } else if mantissa == "-1" {
-        format!("-10{}", superscript(exp))
-    } else {
-        format!("{mantissa}×10{}", superscript(exp))
-    };
-    typographic_minus(s)
+    })
 }
 
 /// Like [`tick_label`] with trailing zeros trimmed: `0.25`, `4`, `2.5×10⁻⁶`.
 pub(crate) fn compact_label(v: f64, sig: usize) -> String {
+    scientific_label(v, sig, |_| fmt_sig(v, sig))
+}
+
+/// `v` to `sig` significant digits: `plain(exponent)` for magnitudes in
+/// `[1e-3, 1e4)`, otherwise `m×10ⁿ` (or `10ⁿ` when m = ±1), with typographic minus
+/// signs.
+fn scientific_label(v: f64, sig: usize, plain: impl FnOnce(i32) -> String) -> String {
     if v == 0.0 || !v.is_finite() {
         return fmt_sig(v, sig);
     }
     let (mantissa, exp) = sci_parts(v, sig);
     let s = if (-3..4).contains(&exp) {
-        fmt_sig(v, sig)
+        plain(exp)
     } else if mantissa == "1" {
         format!("10{}", superscript(exp))
     } else if mantissa == "-1" {
