@@ -120,6 +120,20 @@ fn unwritable_output_directory_is_refused_before_the_run() {
     );
 }
 
+/// Runs the Sod case into `out` with the `--set` overrides `sets`: the process's
+/// output and the summary.json it wrote.
+fn run_sod(out: &Path, sets: &[&str]) -> (std::process::Output, serde_json::Value) {
+    let mut command = shatter();
+    command.args(["run", "sod", "--quiet"]);
+    for set in sets {
+        command.args(["--set", set]);
+    }
+    let output = command.arg("--out").arg(out).output().unwrap();
+    let summary =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    (output, summary)
+}
+
 /// The stability monitor stops a run whose energy drifts past its limit, naming the
 /// step and the drift, and records the outcome; in warn mode the run goes on and
 /// the warning is recorded.
@@ -127,47 +141,25 @@ fn unwritable_output_directory_is_refused_before_the_run() {
 fn energy_drift_stops_the_run_or_warns_by_option() {
     let base = scratch("faults-monitor");
     let stop = base.join("stop");
-    let out = shatter()
-        .args([
-            "run",
-            "sod",
-            "--quiet",
-            "--set",
-            "numerics.max_energy_drift=1e-14",
-            "--out",
-        ])
-        .arg(&stop)
-        .output()
-        .unwrap();
+    let (out, summary) = run_sod(&stop, &["numerics.max_energy_drift=1e-14"]);
     assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         stderr.contains("energy drifted") && stderr.contains("step "),
         "{stderr}"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(stop.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["outcome"], "failed");
     assert_eq!(summary["monitor"]["outcome"], "energy_drift");
     assert!(summary["time_reached"].as_f64().unwrap() < summary["end_time"].as_f64().unwrap());
 
     let warn = base.join("warn");
-    let out = shatter()
-        .args([
-            "run",
-            "sod",
-            "--quiet",
-            "--set",
+    let (out, summary) = run_sod(
+        &warn,
+        &[
             "numerics.max_energy_drift=1e-14",
-            "--set",
             "numerics.monitor=\"warn\"",
-            "--out",
-        ])
-        .arg(&warn)
-        .output()
-        .unwrap();
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(warn.join("summary.json")).unwrap()).unwrap();
+        ],
+    );
     assert_eq!(
         summary["outcome"],
         "completed",

@@ -160,29 +160,42 @@ fn assert_page_complete(
 fn report_of_two_runs_links_every_image_and_check() {
     let (dirs, outcome) = fixture();
     assert_page_complete(dirs, outcome, &["sod".into(), "piston".into()], 0);
-    let names: Vec<String> = outcome
-        .images
-        .iter()
-        .map(|f| f.path.file_name().unwrap().to_string_lossy().to_string())
-        .collect();
-    for expected in [
-        "sod_profile_rho.png",
-        "sod_profile_p.png",
-        "sod_profile_vx.png",
-        "sod_energy.png",
-        "piston_profile_rho.png",
-        "piston_profile_p.png",
-        "piston_profile_vx.png",
-        "piston_profile_sxx.png",
-        "piston_energy.png",
-        "piston_energy_error.png",
-    ] {
-        assert!(names.iter().any(|n| n == expected), "no {expected}");
-    }
+    let names = image_names(outcome);
+    assert_has_images(
+        &names,
+        &[
+            "sod_profile_rho.png",
+            "sod_profile_p.png",
+            "sod_profile_vx.png",
+            "sod_energy.png",
+            "piston_profile_rho.png",
+            "piston_profile_p.png",
+            "piston_profile_vx.png",
+            "piston_profile_sxx.png",
+            "piston_energy.png",
+            "piston_energy_error.png",
+        ],
+    );
     let html = std::fs::read_to_string(&outcome.index).unwrap();
     assert!(html.contains("exact Riemann solution"));
     assert!(html.contains("Rankine–Hugoniot"));
     assert!(html.contains("particle-steps/s"));
+}
+
+/// The file names of the images the report drew.
+fn image_names(outcome: &ReportOutcome) -> Vec<String> {
+    outcome
+        .images
+        .iter()
+        .map(|f| f.path.file_name().unwrap().to_string_lossy().to_string())
+        .collect()
+}
+
+/// Asserts that `names` holds every image of `expected`.
+fn assert_has_images(names: &[String], expected: &[&str]) {
+    for expected in expected {
+        assert!(names.iter().any(|n| n == expected), "no {expected}");
+    }
 }
 
 fn find_chromium() -> Option<PathBuf> {
@@ -399,22 +412,19 @@ fn report_of_quick_suite_and_its_check_table() {
         .filter(|e| e.error.is_some() && e.checks.is_empty())
         .count();
     assert_page_complete(&dirs, &outcome, &labels, unchecked);
-    let names: Vec<String> = outcome
-        .images
-        .iter()
-        .map(|f| f.path.file_name().unwrap().to_string_lossy().to_string())
-        .collect();
-    for expected in [
-        "tensile_rod_map_damage.png",
-        "tensile_rod_fragment_masses.png",
-        "tensile_rod_weibull_thresholds.png",
-        "tensile_rod_weibull_per_node.png",
-        "oscillating_plate_probes.png",
-        "flyer_plate_visar_overlay.png",
-        "spinning_body_map_vx.png",
-    ] {
-        assert!(names.iter().any(|n| n == expected), "no {expected}");
-    }
+    let names = image_names(&outcome);
+    assert_has_images(
+        &names,
+        &[
+            "tensile_rod_map_damage.png",
+            "tensile_rod_fragment_masses.png",
+            "tensile_rod_weibull_thresholds.png",
+            "tensile_rod_weibull_per_node.png",
+            "oscillating_plate_probes.png",
+            "flyer_plate_visar_overlay.png",
+            "spinning_body_map_vx.png",
+        ],
+    );
     // The page leads with the answers: its first section, under the verdict and
     // above the provenance and the check tables, shows the headline figures the
     // quick suite draws (fragment size against resolution, the tube over the data).
