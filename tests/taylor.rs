@@ -253,11 +253,11 @@ fn axisymmetric_taylor_rod_matches_the_three_dimensional_rod() {
         panic!("the 3-D rod is fired at the wall");
     };
     assert_eq!(v0, 190.0);
-    let shatter_cases::spec::ShapeSpec::Cylinder {
+    let shatter_cases::spec::ShapeSpec::Cylinder(shatter_cases::spec::CylinderSpec {
         radius: r3,
         length: l3,
         ..
-    } = b.bodies[0].shape
+    }) = b.bodies[0].shape
     else {
         panic!("the 3-D rod is a cylinder");
     };

@@ -199,17 +199,12 @@ pub fn check_shape(
                 );
             }
         }
-        ShapeSpec::Cylinder {
-            base,
-            radius,
-            length,
-            ..
-        } => {
+        ShapeSpec::Cylinder(c) => {
             if dim == 3 {
-                components(path, source, &key("shape.base"), base, 3)?;
+                components(path, source, &key("shape.base"), &c.base, 3)?;
             }
-            positive("shape.radius", *radius, "radius in metres")?;
-            positive("shape.length", *length, "length in metres")?;
+            positive("shape.radius", c.radius, "radius in metres")?;
+            positive("shape.length", c.length, "length in metres")?;
         }
     }
     let shape_dim = shape_dimension(shape);
@@ -248,22 +243,16 @@ pub fn bbox(s: &ShapeSpec) -> ([f64; 3], [f64; 3]) {
             [centre[0] - outer, centre[1] - outer, 0.0],
             [centre[0] + outer, centre[1] + outer, 0.0],
         ),
-        ShapeSpec::Cylinder {
-            base,
-            axis,
-            radius,
-            length,
-            quarter,
-        } => {
-            let (mut lo, mut hi) = (pad(base), pad(base));
+        ShapeSpec::Cylinder(c) => {
+            let (mut lo, mut hi) = (pad(&c.base), pad(&c.base));
             for d in 0..3 {
-                if d == axis.index() {
-                    hi[d] += length;
+                if d == c.axis.index() {
+                    hi[d] += c.length;
                 } else {
-                    if !quarter {
-                        lo[d] -= radius;
+                    if !c.quarter {
+                        lo[d] -= c.radius;
                     }
-                    hi[d] += radius;
+                    hi[d] += c.radius;
                 }
             }
             (lo, hi)

@@ -1,7 +1,7 @@
 //! Lattice points of the case's shapes, in one, two or three dimensions. A point is
 //! `[x, y, z]`, the coordinates beyond the case's dimension 0.
 
-use crate::spec::{CaseSpec, KernelName, ShapeSpec};
+use crate::spec::{CaseSpec, CylinderSpec, KernelName, ShapeSpec};
 use shatter_solver::Kernel;
 
 /// The lattice spacing (dx, dy) of a case's resolution.
@@ -108,13 +108,13 @@ pub fn lattice(shape: &ShapeSpec, [dx, dy, dz]: [f64; 3]) -> Vec<[f64; 3]> {
                 }
             }
         }
-        ShapeSpec::Cylinder {
+        ShapeSpec::Cylinder(CylinderSpec {
             base,
             axis,
             radius,
             length,
             quarter,
-        } => {
+        }) => {
             // (a, b) span the cross-section in axis order, c runs along the axis.
             let c = axis.index();
             let (a, b) = match c {

@@ -34,15 +34,25 @@ pub enum ShapeSpec {
     /// A solid cylinder (3-D) of `radius` whose axis runs along `axis` from `base` for
     /// `length`; with `quarter`, only the part where both cross-section coordinates are
     /// at least the base's (a quarter rod between two mirror planes).
-    Cylinder {
-        base: Vec<f64>,
-        #[serde(default)]
-        axis: AxisName,
-        radius: f64,
-        length: f64,
-        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-        quarter: bool,
-    },
+    Cylinder(CylinderSpec),
+}
+
+/// A solid cylinder: see [`ShapeSpec::Cylinder`].
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderSpec {
+    /// The centre of the base (m).
+    pub base: Vec<f64>,
+    /// The axis the cylinder runs along.
+    #[serde(default)]
+    pub axis: AxisName,
+    /// Radius (m).
+    pub radius: f64,
+    /// Length along the axis (m).
+    pub length: f64,
+    /// Only the quarter where both cross-section coordinates are at least the base's.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub quarter: bool,
 }
 
 /// A Cartesian axis.
