@@ -241,6 +241,7 @@ pub fn build_scene<const D: usize>(case: &LoadedCase) -> Scene<D> {
         if let Some(j) = body.jitter {
             jitter_points(
                 &mut points,
+                &shape,
                 [j * sx, j * sy, j * sz],
                 D,
                 body.seed.unwrap_or(0),
@@ -510,4 +511,58 @@ fn seed_flaws<const D: usize>(
         all.start.push(all.thresholds.len() as u32);
     }
     all
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::load::{default_case_dir, load_case};
+
+    /// The tensile disk's scene at 20 nodes across the radius with `extra` overrides.
+    fn disk(extra: &[&str]) -> Scene<2> {
+        let mut overrides = vec!["resolution.nx=20".to_string()];
+        overrides.extend(extra.iter().map(|s| s.to_string()));
+        let path = default_case_dir().join("tensile_disk.toml");
+        build_scene::<2>(&load_case(&path, None, &overrides).expect("the disk loads"))
+    }
+
+    /// Jitter moves positions only: the same particles with the same masses,
+    /// densities and smoothing lengths, each within its amplitude of its lattice
+    /// point and inside the quadrant; a zero jitter is the lattice bit for bit.
+    #[test]
+    fn jitter_moves_only_the_positions() {
+        let plain = disk(&[]);
+        let zero = disk(&["bodies.0.jitter=0.0"]);
+        let bits = |s: &Scene<2>| -> Vec<[u64; 2]> {
+            s.particles
+                .position
+                .iter()
+                .map(|p| [p[0].to_bits(), p[1].to_bits()])
+                .collect()
+        };
+        assert_eq!(bits(&zero), bits(&plain));
+        let dx = 0.1 / 20.0;
+        let j = 0.3;
+        let moved = disk(&["bodies.0.jitter=0.3", "bodies.0.seed=5"]);
+        let (a, b) = (&plain.particles, &moved.particles);
+        assert_eq!(a.len(), b.len());
+        assert_eq!(a.mass, b.mass);
+        assert_eq!(a.density, b.density);
+        assert_eq!(a.smoothing_length, b.smoothing_length);
+        let total = |m: &[f64]| m.iter().sum::<f64>();
+        assert_eq!(total(&a.mass), total(&b.mass));
+        for (p, o) in b.position.iter().zip(&a.position) {
+            assert!((p[0] - o[0]).abs() <= j * dx && (p[1] - o[1]).abs() <= j * dx);
+            assert!(p[0] > 0.0 && p[1] > 0.0 && p.norm() <= 0.1, "{p:?}");
+        }
+        assert_ne!(bits(&moved), bits(&plain));
+        let again = disk(&["bodies.0.jitter=0.3", "bodies.0.seed=5"]);
+        assert_eq!(
+            bits(&again),
+            bits(&moved),
+            "the same seed, the same lattice"
+        );
+        let other = disk(&["bodies.0.jitter=0.3", "bodies.0.seed=6"]);
+        assert_ne!(bits(&other), bits(&moved), "another seed, another lattice");
+    }
 }

@@ -174,17 +174,87 @@ pub fn lattice_touches(
     }
 }
 
-/// Moves each point by a uniform random offset in ±amplitude along each of the first
-/// `dim` axes. Point k's offset comes from its own ChaCha8 stream (`seed`, stream k),
-/// drawn x, then y, then z, so the lattice depends on neither the thread count nor
-/// the other bodies.
-pub fn jitter_points(points: &mut [[f64; 3]], amplitude: [f64; 3], dim: usize, seed: u64) {
+/// Whether `p` lies in `shape` by the test its lattice uses to keep a cell centre,
+/// strictly inside the faces a lattice's cell centres never reach (a rectangle's or
+/// line's ends, a quadrant's or quarter cylinder's mirror planes, a cylinder's ends).
+pub fn shape_contains(shape: &ShapeSpec, p: &[f64; 3]) -> bool {
+    match shape {
+        &ShapeSpec::Line { min, max } => p[0] > min && p[0] < max,
+        ShapeSpec::Rectangle { min, max } => {
+            (0..min.len().min(max.len()).min(3)).all(|d| p[d] > min[d] && p[d] < max[d])
+        }
+        &ShapeSpec::Disk { centre, radius } | &ShapeSpec::Quadrant { centre, radius } => {
+            let (x, y) = (p[0] - centre[0], p[1] - centre[1]);
+            let quadrant = matches!(shape, ShapeSpec::Quadrant { .. });
+            (!quadrant || (x > 0.0 && y > 0.0)) && x * x + y * y <= radius * radius
+        }
+        &ShapeSpec::Annulus {
+            centre,
+            inner,
+            outer,
+        } => {
+            let (x, y) = (p[0] - centre[0], p[1] - centre[1]);
+            let r2 = x * x + y * y;
+            inner * inner <= r2 && r2 < outer * outer
+        }
+        ShapeSpec::Cylinder(CylinderSpec {
+            base,
+            axis,
+            radius,
+            length,
+            quarter,
+        }) => {
+            let c = axis.index();
+            let (a, b) = match c {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            let (u, v, w) = (p[a] - base[a], p[b] - base[b], p[c] - base[c]);
+            (!quarter || (u > 0.0 && v > 0.0))
+                && u * u + v * v <= radius * radius
+                && w > 0.0
+                && w < *length
+        }
+    }
+}
+
+/// Most draws of one point's offset before it keeps its lattice position: a lattice
+/// point inside the shape lands inside it with odds of about one half or better, so
+/// 64 rejections in a row do not happen in practice.
+const JITTER_DRAWS: usize = 64;
+
+/// Moves each point of `shape`'s lattice by a uniform random offset in ±amplitude
+/// along each of the first `dim` axes, drawn again while the moved point falls outside
+/// the shape (rejection, not clipping: no points pile up on the boundary, and none
+/// crosses a mirror plane that bounds the shape). Point k's offsets come from its own
+/// ChaCha8 stream (`seed`, stream k), drawn x, then y, then z, so the lattice depends
+/// on neither the thread count nor the other bodies. A zero amplitude leaves every
+/// point as it is, bit for bit.
+pub fn jitter_points(
+    points: &mut [[f64; 3]],
+    shape: &ShapeSpec,
+    amplitude: [f64; 3],
+    dim: usize,
+    seed: u64,
+) {
     use rand::{RngExt, SeedableRng};
+    let dim = dim.min(3);
+    if amplitude[..dim].iter().all(|&a| a == 0.0) {
+        return;
+    }
     for (k, p) in points.iter_mut().enumerate() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(k as u64);
-        for d in 0..dim.min(3) {
-            p[d] += amplitude[d] * (2.0 * rng.random::<f64>() - 1.0);
+        for _ in 0..JITTER_DRAWS {
+            let mut q = *p;
+            for d in 0..dim {
+                q[d] += amplitude[d] * (2.0 * rng.random::<f64>() - 1.0);
+            }
+            if shape_contains(shape, &q) {
+                *p = q;
+                break;
+            }
         }
     }
 }
@@ -331,15 +401,98 @@ mod tests {
     /// Jitter moves each of the case's axes, and only those, by at most its amplitude.
     #[test]
     fn jitter_moves_the_axes_of_the_dimension() {
+        let all = ShapeSpec::Rectangle {
+            min: vec![-1.0; 3],
+            max: vec![1.0; 3],
+        };
         let mut two = vec![[0.0; 3]; 50];
         let mut three = two.clone();
-        jitter_points(&mut two, [0.1, 0.2, 0.3], 2, 7);
-        jitter_points(&mut three, [0.1, 0.2, 0.3], 3, 7);
+        jitter_points(&mut two, &all, [0.1, 0.2, 0.3], 2, 7);
+        jitter_points(&mut three, &all, [0.1, 0.2, 0.3], 3, 7);
         assert!(two.iter().all(|p| p[2] == 0.0));
         for (a, b) in two.iter().zip(&three) {
             assert_eq!((a[0], a[1]), (b[0], b[1]), "x, y drawn first in both");
             assert!(b[2].abs() <= 0.3);
         }
         assert!(three.iter().any(|p| p[2] != 0.0));
+    }
+
+    /// The tensile disk's quadrant lattice at 20 nodes across the radius.
+    fn quadrant() -> (ShapeSpec, [f64; 3], Vec<[f64; 3]>) {
+        let q = shape("kind = \"quadrant\"\ncentre = [0.0, 0.0]\nradius = 0.1");
+        let s = [0.005, 0.005, 0.005];
+        let pts = lattice(&q, s);
+        (q, s, pts)
+    }
+
+    /// A zero amplitude keeps the lattice bit for bit.
+    #[test]
+    fn zero_jitter_keeps_the_lattice_exactly() {
+        let (q, s, pts) = quadrant();
+        let mut moved = pts.clone();
+        jitter_points(&mut moved, &q, [0.0; 3], 2, 3);
+        let bits =
+            |v: &[[f64; 3]]| -> Vec<[u64; 3]> { v.iter().map(|p| p.map(f64::to_bits)).collect() };
+        assert_eq!(bits(&moved), bits(&pts));
+        assert_eq!(
+            bits(&lattice(&q, s)),
+            bits(&pts),
+            "the lattice is deterministic"
+        );
+    }
+
+    /// Jitter moves every point by at most its amplitude per axis, keeps every point
+    /// inside the quadrant (off its mirror planes, within its rim), moves nearly all of
+    /// them, and repeats for a seed and changes with it.
+    #[test]
+    fn jitter_stays_within_the_amplitude_and_the_shape() {
+        let (q, s, pts) = quadrant();
+        let j = 0.3;
+        let amp = [j * s[0], j * s[1], j * s[2]];
+        let jittered = |seed| {
+            let mut p = pts.clone();
+            jitter_points(&mut p, &q, amp, 2, seed);
+            p
+        };
+        let a = jittered(1);
+        assert_eq!(a.len(), pts.len());
+        for (p, o) in a.iter().zip(&pts) {
+            assert!((p[0] - o[0]).abs() <= amp[0] && (p[1] - o[1]).abs() <= amp[1]);
+            assert_eq!(p[2], 0.0);
+            assert!(
+                p[0] > 0.0 && p[1] > 0.0,
+                "on the body's side of both mirrors"
+            );
+            assert!(p[0].hypot(p[1]) <= 0.1, "within the rim: {p:?}");
+            assert!(shape_contains(&q, p));
+        }
+        let moved = a.iter().zip(&pts).filter(|(p, o)| p != o).count();
+        assert_eq!(moved, pts.len(), "every point moves");
+        assert_eq!(a, jittered(1), "the same seed gives the same lattice");
+        let b = jittered(2);
+        let same = a.iter().zip(&b).filter(|(p, o)| p == o).count();
+        assert_eq!(same, 0, "another seed moves every point elsewhere");
+    }
+
+    /// Every shape's lattice points pass its containment test, so rejection never
+    /// refuses a point's own lattice position.
+    #[test]
+    fn every_lattice_point_is_inside_its_shape() {
+        let shapes = [
+            "kind = \"line\"\nmin = 0.0\nmax = 1.0",
+            "kind = \"rectangle\"\nmin = [0.0, -1.0]\nmax = [4.0, 1.0]",
+            "kind = \"box\"\nmin = [0.0, -1.0, 2.0]\nmax = [4.0, 1.0, 5.0]",
+            "kind = \"disk\"\ncentre = [1.0, 2.0]\nradius = 3.0",
+            "kind = \"quadrant\"\ncentre = [1.0, 2.0]\nradius = 3.0",
+            "kind = \"annulus\"\ncentre = [0.0, 0.0]\ninner = 1.0\nouter = 3.0",
+            "kind = \"cylinder\"\nbase = [0.0, 0.0, 0.0]\nradius = 3.0\nlength = 4.0\nquarter = true",
+            "kind = \"cylinder\"\nbase = [1.0, 0.0, 0.0]\naxis = \"x\"\nradius = 3.0\nlength = 4.0",
+        ];
+        for text in shapes {
+            let s = shape(text);
+            let pts = lattice(&s, [0.25; 3]);
+            assert!(!pts.is_empty(), "{text}");
+            assert!(pts.iter().all(|p| shape_contains(&s, p)), "{text}");
+        }
     }
 }
