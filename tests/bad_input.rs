@@ -533,3 +533,18 @@ fn output_formats_without_a_table() {
         "names the formats the checks read: {msg}"
     );
 }
+
+/// A lattice jitter of half a spacing or more, or one that is not a number, is
+/// refused with the allowed range.
+#[test]
+fn jitter_outside_its_range() {
+    for (snapshot, value) in [("jitter_too_large", "0.6"), ("jitter_not_a_number", "nan")] {
+        let msg = refuse(
+            snapshot,
+            &case_file("tensile_disk"),
+            &["--set", &format!("bodies.0.jitter={value}")],
+            Names::Key("bodies.0.jitter"),
+        );
+        assert!(msg.contains("[0, 0.5)"), "names the allowed range: {msg}");
+    }
+}
