@@ -99,7 +99,9 @@ pub struct BodySpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_deviatoric_stress: Option<[f64; 3]>,
     /// Random displacement of each lattice point, uniform in ±`jitter` times the
-    /// body's spacing along each axis (0.1 = ±10 %); a disordered start.
+    /// body's spacing along each axis (0.1 = ±10 %); a disordered start. An offset
+    /// that would take a point out of the body's shape is drawn again, so no point
+    /// crosses a mirror plane that bounds the shape. Masses stay the lattice cell's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub jitter: Option<f64>,
     /// Seed of the jitter's random stream (with the particle's index in the body:
