@@ -4,7 +4,6 @@
 use crate::load::LoadedCase;
 use crate::spec::*;
 use shatter_solver as solver;
-use solver::physics::tensile_damage::{DamageCoupling, FailureStrain, GrowthRadius};
 use solver::{Kernel, Motion, ParticleState, Scene, Tensor, Vector};
 use std::collections::BTreeMap;
 
@@ -399,20 +398,10 @@ fn damage_options(spec: &CaseSpec) -> solver::TensileDamage {
         .as_ref()
         .expect("validated: tensile_damage needs [damage]");
     solver::TensileDamage {
-        failure_strain: match d.failure_strain {
-            FailureStrainName::Stress => FailureStrain::Stress,
-            FailureStrainName::PseudoPlastic => FailureStrain::PseudoPlastic,
-        },
-        growth_radius: match d.growth_radius {
-            GrowthRadiusName::KernelExtent => GrowthRadius::KernelExtent,
-            GrowthRadiusName::SmoothingLength => GrowthRadius::SmoothingLength,
-            GrowthRadiusName::ActiveFlawSpacing => GrowthRadius::ActiveFlawSpacing,
-        },
+        failure_strain: d.failure_strain,
+        growth_radius: d.growth_radius,
         crack_speed_fraction: d.crack_speed_fraction,
-        coupling: match d.coupling {
-            CouplingName::None => DamageCoupling::None,
-            CouplingName::PairMax => DamageCoupling::PairMax,
-        },
+        coupling: d.coupling,
         weibull: Some(solver::flaws::Weibull {
             k: d.weibull_k,
             m: d.weibull_m,

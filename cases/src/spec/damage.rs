@@ -12,44 +12,11 @@ pub enum SeedingName {
     NodeLocal,
 }
 
-#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum FailureStrainName {
-    /// σ_t/E (Benz & Asphaug).
-    #[default]
-    Stress,
-    /// σ_t/E plus the plastic strain while in tension (Spheral's pseudo-plastic strain).
-    PseudoPlastic,
-}
+/// The damage law's options are the solver package's own types.
+pub use shatter_solver::physics::tensile_damage::{DamageCoupling, FailureStrain, GrowthRadius};
 
-#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum GrowthRadiusName {
-    /// R_s = kernel extent · h (2h for the cubic spline; Spheral).
-    KernelExtent,
-    /// R_s = h (miluphcuda); the default (docs/fragmentation-study.md).
-    #[default]
-    SmoothingLength,
-    /// R_s = (3 / (4π k ε^m))^(1/3), the half-spacing of the material's flaws active
-    /// at the node's strain: independent of the node size.
-    ActiveFlawSpacing,
-}
-
-#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum CouplingName {
-    /// Each node's stress carries its own damage only.
-    #[default]
-    None,
-    /// Spheral's pair-max: a pair's damaged stress and velocity gradient scale by
-    /// (1 - D_max)(1 - D_min) + D_min.
-    PairMax,
-}
-
-impl CouplingName {
-    fn is_none(&self) -> bool {
-        *self == CouplingName::None
-    }
+fn uncoupled(c: &DamageCoupling) -> bool {
+    *c == DamageCoupling::None
 }
 
 /// Weibull flaws n(ε) = k ε^m per unit volume, and the crack-growth model.
@@ -72,15 +39,15 @@ pub struct DamageSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thickness: Option<f64>,
     #[serde(default)]
-    pub failure_strain: FailureStrainName,
+    pub failure_strain: FailureStrain,
     #[serde(default)]
-    pub growth_radius: GrowthRadiusName,
+    pub growth_radius: GrowthRadius,
     #[serde(default = "default_crack_speed")]
     pub crack_speed_fraction: f64,
     /// How the damage of two nodes couples them in the pair loop. Left out of the
     /// written spec when `none`, so records of uncoupled runs read as before.
-    #[serde(default, skip_serializing_if = "CouplingName::is_none")]
-    pub coupling: CouplingName,
+    #[serde(default, skip_serializing_if = "uncoupled")]
+    pub coupling: DamageCoupling,
     /// Materials whose nodes carry flaws (all when empty): the expanding tube's steel
     /// breaks, its Lexan and anvil do not.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

@@ -1,10 +1,12 @@
 //! The physics packages and the pair loop that evaluates them together.
 //!
 //! Each package is one file: its parameters (a type implementing [`PhysicsPackage`]),
-//! the scenes it refuses, its per-pair terms, its per-particle finish, its time-step
-//! vote, its external work and its work after a kick. The registry below lists them, one line each,
-//! and makes the [`Package`] enum a scene lists, the [`PackageName`] case files
-//! write and the [`Packages`] slots the solver reads (the macro is in `registry`).
+//! the scenes it refuses, its time-step vote, its per-particle finish and its
+//! external work (the trait's methods), and the functions of its per-pair terms and
+//! of its work after a kick, which the fused pair loop and the material update's one
+//! pass call. The registry below lists them, one line each, and makes the
+//! [`Package`] enum a scene lists, the [`PackageName`] case files write and the
+//! [`Packages`] slots the solver reads (the macro is in `registry`).
 //!
 //! An evaluation runs one pre-pass over the owners (`owners`: material response and
 //! the owner part of the pair view), one pair loop over the neighbour lists

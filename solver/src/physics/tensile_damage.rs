@@ -10,7 +10,7 @@ use crate::flaws::Flaws;
 use crate::tensor::{self, Tensor};
 
 /// Radius R_s over which a crack grows to damage a node.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
@@ -22,6 +22,7 @@ pub enum GrowthRadius {
     /// h itself: miluphcuda's choice (growth twice as fast with the cubic spline), and
     /// shatter's default: of the two, the tensile rod's fragment count changes less
     /// between its 100x25 and 200x50 rungs with it (docs/fragmentation-study.md).
+    #[default]
     SmoothingLength,
     /// The half-spacing of the material's active flaws, R_s = (3 / (4π k ε^m))^(1/3),
     /// with ε the node's local strain and k, m the material's Weibull law per unit
@@ -36,7 +37,7 @@ pub enum GrowthRadius {
 }
 
 /// The local strain compared with the flaw thresholds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
@@ -45,6 +46,7 @@ pub enum GrowthRadius {
 pub enum FailureStrain {
     /// ε = σ_t/E, the largest principal tensile stress over Young's modulus (Benz &
     /// Asphaug 1994): a ductile metal at yield never strains past Y/E this way.
+    #[default]
     Stress,
     /// ε = σ_t/E + ε_p while σ_t > 0: the elastic strain plus the plastic strain, so a
     /// yielding metal keeps straining towards its flaws (Spheral's pseudo-plastic strain).
@@ -52,7 +54,7 @@ pub enum FailureStrain {
 }
 
 /// How the damage of two nodes couples them in the pair loop.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
@@ -62,6 +64,7 @@ pub enum DamageCoupling {
     /// Each node's stress carries its own damage only: an intact node's stress acts in
     /// full on a failed neighbour, so a piece separates only once the failed band is
     /// wider than the kernel support.
+    #[default]
     None,
     /// Spheral's pair-max coupling (PairMaxDamageNodeCoupling): the damage-reduced
     /// part of both nodes' stress, and the pair's share of the velocity gradient, are
