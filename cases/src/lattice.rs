@@ -117,11 +117,7 @@ pub fn lattice(shape: &ShapeSpec, [dx, dy, dz]: [f64; 3]) -> Vec<[f64; 3]> {
         }) => {
             // (a, b) span the cross-section in axis order, c runs along the axis.
             let c = axis.index();
-            let (a, b) = match c {
-                0 => (1, 2),
-                1 => (0, 2),
-                _ => (0, 1),
-            };
+            let (a, b) = axis.across();
             let d = [dx, dy, dz];
             let (na, nb) = (
                 (radius / d[a]).ceil() as i64 + 1,
@@ -205,11 +201,7 @@ pub fn shape_contains(shape: &ShapeSpec, p: &[f64; 3]) -> bool {
             quarter,
         }) => {
             let c = axis.index();
-            let (a, b) = match c {
-                0 => (1, 2),
-                1 => (0, 2),
-                _ => (0, 1),
-            };
+            let (a, b) = axis.across();
             let (u, v, w) = (p[a] - base[a], p[b] - base[b], p[c] - base[c]);
             (!quarter || (u > 0.0 && v > 0.0))
                 && u * u + v * v <= radius * radius

@@ -74,6 +74,15 @@ impl AxisName {
             AxisName::Z => 2,
         }
     }
+
+    /// The indices of the two axes across this one, in axis order.
+    pub fn across(self) -> (usize, usize) {
+        match self {
+            AxisName::X => (1, 2),
+            AxisName::Y => (0, 2),
+            AxisName::Z => (0, 1),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
